@@ -1,0 +1,47 @@
+"""Normal model ``hertz`` (spec §1), LIGGGHTS lineage.
+
+    S_n = 2E*·sqrt(R*δ),  k_n = (4/3)E*·sqrt(R*δ),  S_t = 8G*·sqrt(R*δ),  k_t = S_t
+    γ_n = −2·sqrt(5/6)·β·sqrt(S_n m*),  γ_t = −2·sqrt(5/6)·β·sqrt(S_t m*)  (0 with tangential_damping off)
+    F_n = k_n δ − γ_n v_n  for δ > 0, nothing otherwise; ``limitForce on`` clamps F_n ≥ 0.
+
+The dashpot makes the restitution coefficient independent of the impact speed.
+"""
+import math
+
+from numba import njit
+
+from ..coefficients import BETA, E_STAR, G_STAR, LIMIT_FORCE, SQRT_5_6, TDAMP
+
+
+@njit(cache=True, inline="always")
+def pulloff_distance(R, c):
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def touching(delta, R, c, was_touching):
+    return delta > 0.0
+
+
+@njit(cache=True, inline="always")
+def contact_radius(delta, R, c, a_prev):
+    return math.sqrt(R * delta)
+
+
+@njit(cache=True, inline="always")
+def force(delta, vn, a, R, m, c):
+    # a = sqrt(R*δ) for Hertz, so it doubles as the square root every term needs
+    sn = 2.0 * c[E_STAR] * a
+    kn = (2.0 / 3.0) * sn
+    gamma_n = -2.0 * SQRT_5_6 * c[BETA] * math.sqrt(sn * m)
+    fn = kn * delta - gamma_n * vn
+    if c[LIMIT_FORCE] != 0.0 and fn < 0.0:
+        fn = 0.0
+    return fn, fn
+
+
+@njit(cache=True, inline="always")
+def tangential_coefficients(delta, a, R, m, c):
+    kt = 8.0 * c[G_STAR] * a
+    gamma_t = -2.0 * SQRT_5_6 * c[BETA] * math.sqrt(kt * m) * c[TDAMP]
+    return kt, gamma_t

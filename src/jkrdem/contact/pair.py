@@ -1,0 +1,40 @@
+"""Particle–particle contacts: the chosen model, its coefficient table and composed kernel,
+run over the neighbour list with per-chunk force buffers (race-free in parallel)."""
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from ..integrate.kernels import reduce_buffers
+from .compose import compose
+from .model import ContactModel, parse_model
+from .table import build_table, max_reach
+
+
+class PairInteraction:
+    def __init__(self, model: ContactModel | str):
+        self.model = parse_model(model) if isinstance(model, str) else model
+        self.coef = None
+        self.kernels = None
+        self._fbuf = np.zeros((1, 0, 3))
+        self._tbuf = np.zeros((1, 0, 3))
+
+    def setup(self, sim) -> None:
+        self.coef = build_table(self.model, sim.materials, sim.ntypes)
+        self.kernels = compose(self.model.normal, self.model.tangential)
+
+    def reach(self, r_max: float) -> float:
+        return max_reach(self.model, self.coef, r_max)
+
+    def compute(self, sim, update: bool) -> None:
+        """Overwrite f and torque with the contact forces and torques."""
+        s = sim.state
+        nl = sim.neighbor
+        chunks = max(1, min(numba.get_num_threads(), s.n // 256 + 1))
+        if self._fbuf.shape[:2] != (chunks, s.n):
+            self._fbuf = np.zeros((chunks, s.n, 3))
+            self._tbuf = np.zeros((chunks, s.n, 3))
+        self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
+                                 nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
+                                 self._fbuf, self._tbuf)
+        reduce_buffers(self._fbuf, self._tbuf, s.f, s.torque)

@@ -1,0 +1,47 @@
+"""The start-up summary (spec §3, §9): what the user's numbers mean for each type pair, and how
+the time step compares with the Rayleigh time."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import coefficients as C
+from .model import ContactModel
+from .table import critical_overlap
+
+
+def rayleigh_time(radius: float, density: float, E: float, nu: float) -> float:
+    """t_R = π r sqrt(ρ/G)/(0.1631ν + 0.8766), G = E/(2(1+ν))."""
+    G = E / (2.0 * (1.0 + nu))
+    return math.pi * radius * math.sqrt(density / G) / (0.1631 * nu + 0.8766)
+
+
+def pair_lines(model: ContactModel, coef: np.ndarray, typical_radius: np.ndarray) -> list[str]:
+    """One line per type pair: E*, and for JKR models w, F_c, a_0 and δ_c at the typical R*."""
+    nt = coef.shape[0]
+    return [_line(f"pair types {i + 1}-{j + 1}", model, coef[i, j],
+                  _r_star(typical_radius[i], typical_radius[j]))
+            for i in range(nt) for j in range(i, nt) if typical_radius[i] > 0 and typical_radius[j] > 0]
+
+
+def wall_lines(name: str, model: ContactModel, coef: np.ndarray, typical_radius: np.ndarray,
+               wall_type: int) -> list[str]:
+    """The same for particle types against a wall of material type ``wall_type`` (R* = r_i)."""
+    return [_line(f"wall {name} / type {i + 1}", model, coef[i, wall_type - 1], r)
+            for i, r in enumerate(typical_radius) if r > 0]
+
+
+def _r_star(ri: float, rj: float) -> float:
+    return ri * rj / (ri + rj)
+
+
+def _line(label: str, model: ContactModel, c: np.ndarray, R: float) -> str:
+    text = f"{label} ({model.normal}): E* = {c[C.E_STAR]:.6g}"
+    if model.is_jkr:
+        w = c[C.W]
+        fc = 1.5 * math.pi * w * R
+        a0 = (9.0 * math.pi * w * R * R / (2.0 * c[C.E_STAR])) ** (1.0 / 3.0)
+        text += (f", w = {w:.6g}; for R* = {R:.4g}: F_c = {fc:.6g}, a_0 = {a0:.6g}, "
+                 f"delta_c = {critical_overlap(c, R):.6g}")
+    return text

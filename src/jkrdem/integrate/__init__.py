@@ -1,0 +1,3 @@
+from .fixes import Fix, Gravity, NVESphere
+
+__all__ = ["Fix", "Gravity", "NVESphere"]

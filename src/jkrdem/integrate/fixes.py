@@ -1,0 +1,59 @@
+"""Operations that act on particles every step (LIGGGHTS "fixes"): the integrator and body
+forces. Each has an ID, a group and up to three hooks the step loop calls in order:
+``initial_integrate`` → (neighbours, contact forces) → ``post_force`` → ``final_integrate``."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.errors import InputError
+from . import kernels
+
+
+class Fix:
+    """Base class. ``group`` is the name of a particle group ('all' by default)."""
+
+    def __init__(self, id: str, group: str = "all"):
+        self.id = id
+        self.group = group
+
+    def setup(self, sim) -> None:
+        """Called at the start of every run (after the neighbour list is built)."""
+
+    def initial_integrate(self, sim) -> None:
+        pass
+
+    def post_force(self, sim, update: bool) -> None:
+        pass
+
+    def final_integrate(self, sim) -> None:
+        pass
+
+
+class NVESphere(Fix):
+    """Velocity Verlet of positions, velocities and angular velocities (``fix nve/sphere``)."""
+
+    def initial_integrate(self, sim) -> None:
+        s = sim.state
+        kernels.initial_integrate(s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
+                                  sim.group_bit(self.group), sim.dt)
+
+    def final_integrate(self, sim) -> None:
+        s = sim.state
+        kernels.final_integrate(s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
+                                sim.group_bit(self.group), sim.dt)
+
+
+class Gravity(Fix):
+    """Body force m·g·direction (``fix ID group gravity g vector x y z``)."""
+
+    def __init__(self, id: str, magnitude: float, direction=(0.0, 0.0, -1.0), group: str = "all"):
+        super().__init__(id, group)
+        d = np.asarray(direction, dtype=np.float64)
+        norm = np.linalg.norm(d)
+        if d.shape != (3,) or norm == 0.0:
+            raise InputError(f"gravity direction must be a nonzero 3-vector, got {direction}")
+        self.acceleration = float(magnitude) * d / norm
+
+    def post_force(self, sim, update: bool) -> None:
+        s = sim.state
+        kernels.add_gravity(s.f, s.mass, s.mask, sim.group_bit(self.group), self.acceleration)

@@ -1,0 +1,3 @@
+from .verlet import NeighborList
+
+__all__ = ["NeighborList"]

@@ -1,0 +1,63 @@
+"""Carry contact history across a neighbour-list rebuild.
+
+History rows are keyed by the pair's particle ids (lower id in the high word), never by array
+index, so any reorder or resort of the particles keeps them. Vector columns flip sign when the
+new list stores the pair the other way round.
+"""
+import numpy as np
+from numba import njit, prange
+
+from ..contact.history import ACTIVE
+
+
+@njit(cache=True, inline="always")
+def _key(a, b):
+    if a < b:
+        return (a << 32) | b
+    return (b << 32) | a
+
+
+@njit(cache=True)
+def collect(nl_start, nl_j, ids, hist):
+    """Sorted keys, rows and orientation (owner has the lower id) of the active contacts."""
+    n = nl_start.shape[0] - 1
+    count = 0
+    for k in range(nl_start[n]):
+        if hist[k, ACTIVE] != 0.0:
+            count += 1
+    keys = np.empty(count, dtype=np.int64)
+    rows = np.empty((count, hist.shape[1]), dtype=hist.dtype)
+    low_first = np.empty(count, dtype=np.bool_)
+    m = 0
+    for i in range(n):
+        for k in range(nl_start[i], nl_start[i + 1]):
+            if hist[k, ACTIVE] != 0.0:
+                j = nl_j[k]
+                keys[m] = _key(ids[i], ids[j])
+                rows[m] = hist[k]
+                low_first[m] = ids[i] < ids[j]
+                m += 1
+    order = np.argsort(keys)
+    return keys[order], rows[order], low_first[order]
+
+
+@njit(cache=True, parallel=True)
+def restore(nl_start, nl_j, ids, keys, rows, low_first, flip, hist):
+    """Fill the new list's history from the collected rows (unmatched entries stay zero).
+    Returns how many rows found a home, so a caller can check nothing was lost."""
+    n = nl_start.shape[0] - 1
+    found = np.zeros(n, dtype=np.int64)
+    if keys.shape[0] == 0:
+        return 0
+    for i in prange(n):
+        for k in range(nl_start[i], nl_start[i + 1]):
+            j = nl_j[k]
+            key = _key(ids[i], ids[j])
+            p = np.searchsorted(keys, key)
+            if p < keys.shape[0] and keys[p] == key:
+                same = (ids[i] < ids[j]) == low_first[p]
+                for col in range(hist.shape[1]):
+                    val = rows[p, col]
+                    hist[k, col] = val if (same or not flip[col]) else -val
+                found[i] += 1
+    return found.sum()

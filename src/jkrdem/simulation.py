@@ -1,0 +1,384 @@
+"""The :class:`Simulation`: owns the state and the ordered operations, runs the step loop.
+
+One time step (data flows one way): half-kick v, ω → drift x → rebuild neighbours if some
+particle moved more than skin/2 (history carried) → contact forces → wall and body forces →
+half-kick → checks. No Python loop over particles or contacts: every stage is a kernel call.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+from typing import Iterable
+
+import numpy as np
+
+from .contact import coefficients as C
+from .contact.diagnostics import contact_counts
+from .contact.model import ContactModel
+from .contact.pair import PairInteraction
+from .contact.summary import pair_lines, rayleigh_time, wall_lines
+from .contact.table import critical_overlap
+from .core.box import Box
+from .core.errors import InputError, SimulationError, unknown
+from .core.materials import Materials
+from .core.state import ParticleState
+from .core.units import get_units
+from .integrate import kernels
+from .integrate.fixes import Fix
+from .neighbor import NeighborList
+from .walls.primitive import PlaneWall
+
+_DEFAULT_SKIN = {"si": 0.001, "cgs": 0.1}        # LAMMPS defaults
+_DEFAULT_DT = {"si": 1e-8, "cgs": 1e-8}
+EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass", "density", "image")
+_MAX_GROUPS = 32
+
+
+class Simulation:
+    """A DEM simulation. Build it from Python or with LIGGGHTS commands via :meth:`command`.
+
+    >>> sim = Simulation(units="si", quiet=True)
+    >>> sim.create_box((0, 0, 0), (0.01, 0.01, 0.01), ntypes=1, boundary=("p", "p", "f"))
+    >>> ids = sim.add_particles([[0.005, 0.005, 0.005]], radius=0.001, density=2500.0)
+    >>> sim.extract("mass").round(12).tolist()
+    [1.0472e-05]
+    """
+
+    def __init__(self, units: str = "si", *, quiet: bool = False):
+        self.units = get_units(units)
+        self.materials = Materials(self.units)
+        self.quiet = quiet
+        self.box: Box | None = None
+        self.boundary: tuple[str, str, str] = ("p", "p", "p")
+        self.ntypes = 0
+        self.state = ParticleState()
+        self.neighbor = NeighborList(_DEFAULT_SKIN[self.units.name])
+        self.pair: PairInteraction | None = None
+        self.fixes: dict[str, Fix] = {}
+        self.groups: dict[str, int] = {"all": 1}
+        self.regions: dict[str, object] = {}
+        self.dt = _DEFAULT_DT[self.units.name]
+        self.step = 0
+        self.time = 0.0
+        self.messages: list[str] = []
+        self._warned: set[str] = set()
+        self._summary_key = None
+        self._front_end = None   # created on first command()
+
+    # -- messages -------------------------------------------------------------------------
+    def log(self, text: str) -> None:
+        self.messages.append(text)
+        if not self.quiet:
+            print(text, flush=True)
+
+    def warn(self, text: str, once: bool = True) -> None:
+        if once and text in self._warned:
+            return
+        self._warned.add(text)
+        self.log(f"WARNING: {text}")
+
+    # -- building -------------------------------------------------------------------------
+    def set_units(self, name: str) -> None:
+        if self.box is not None:
+            raise InputError("units must be set before the box is created", command="units")
+        self.units = get_units(name)
+        soft = self.materials.soft_particles
+        self.materials = Materials(self.units, soft_particles=soft)
+        self.neighbor = NeighborList(_DEFAULT_SKIN[self.units.name])
+        self.dt = _DEFAULT_DT[self.units.name]
+
+    def set_boundary(self, styles: Iterable[str]) -> None:
+        from .core.box import parse_boundary
+        if self.box is not None:
+            raise InputError("boundary must be set before the box is created", command="boundary")
+        self.boundary = tuple(parse_boundary(styles))
+
+    def create_box(self, lo, hi, ntypes: int, boundary: Iterable[str] | None = None) -> Box:
+        if self.box is not None:
+            raise InputError("the box exists already", command="create_box")
+        if int(ntypes) < 1:
+            raise InputError(f"number of atom types must be >= 1, got {ntypes}")
+        if boundary is not None:
+            self.set_boundary(boundary)
+        self.box = Box(lo, hi, self.boundary)
+        self.ntypes = int(ntypes)
+        return self.box
+
+    def add_particles(self, x, radius, density, *, type=1, v=None, omega=None) -> np.ndarray:
+        if self.box is None:
+            raise InputError("create the box before adding particles")
+        t = np.atleast_1d(np.asarray(type))
+        if np.any(t < 1) or np.any(t > self.ntypes):
+            raise InputError(f"atom type must be in 1..{self.ntypes}, got {type}")
+        return self.state.add(x, radius, density, type=type, v=v, omega=omega)
+
+    def set_property(self, name: str, kind: str, values) -> None:
+        """``fix property/global name kind values...``"""
+        self.materials.set(name, kind, values)
+
+    def set_soft_particles(self, on: bool) -> None:
+        self.materials.soft_particles = bool(on)
+
+    def set_pair_model(self, model: ContactModel | str) -> None:
+        """``pair_style gran model ...``: the particle–particle contact model."""
+        self.pair = PairInteraction(model)
+
+    def set_neighbor(self, skin: float) -> None:
+        self.neighbor = NeighborList(skin)
+
+    def add_fix(self, fix: Fix) -> Fix:
+        if fix.id in self.fixes:
+            self.unfix(fix.id)
+        self.group_bit(fix.group)
+        self.fixes[fix.id] = fix
+        return fix
+
+    def unfix(self, fix_id: str) -> None:
+        if fix_id not in self.fixes:
+            raise unknown("fix ID", fix_id, self.fixes, command="unfix")
+        fix = self.fixes.pop(fix_id)
+        if isinstance(fix, PlaneWall):
+            fix.remove(self)
+
+    def define_group(self, name: str, rows) -> None:
+        """Static group of the particles at ``rows`` (as LAMMPS, membership is not updated)."""
+        if name not in self.groups:
+            if len(self.groups) >= _MAX_GROUPS:
+                raise InputError(f"at most {_MAX_GROUPS} groups can be defined")
+            self.groups[name] = 1 << len(self.groups)
+        bit = self.groups[name]
+        mask = self.state.mask
+        mask[rows] |= bit
+
+    def group_bit(self, name: str) -> int:
+        if name not in self.groups:
+            raise unknown("group", name, self.groups)
+        return self.groups[name]
+
+    def group_rows(self, name: str) -> np.ndarray:
+        return np.flatnonzero(self.state.mask & self.group_bit(name))
+
+    def set_attribute(self, rows, name: str, value: float) -> None:
+        """``set ... diameter|density|x|y|z|vx|vy|vz value`` on the given particle rows."""
+        s = self.state
+        if name == "diameter":
+            if value <= 0:
+                raise InputError(f"diameter must be positive, got {value}")
+            s.radius[rows] = 0.5 * value
+            s.update_mass(rows)
+        elif name == "density":
+            if value <= 0:
+                raise InputError(f"density must be positive, got {value}")
+            s.density[rows] = value
+            s.update_mass(rows)
+        elif name in ("x", "y", "z"):
+            s.x[rows, "xyz".index(name)] = value
+        elif name in ("vx", "vy", "vz"):
+            s.v[rows, "xyz".index(name[1])] = value
+        elif name in ("omegax", "omegay", "omegaz"):
+            s.omega[rows, "xyz".index(name[-1])] = value
+        elif name == "type":
+            if not 1 <= int(value) <= self.ntypes:
+                raise InputError(f"atom type must be in 1..{self.ntypes}, got {value}")
+            s.type[rows] = int(value)
+        else:
+            raise unknown("set keyword", name, ("diameter", "density", "x", "y", "z", "vx", "vy",
+                                                 "vz", "omegax", "omegay", "omegaz", "type"))
+
+    # -- running --------------------------------------------------------------------------
+    def command(self, line: str) -> None:
+        """Run one LIGGGHTS/LAMMPS command, as the LAMMPS Python module's ``command``."""
+        if self._front_end is None:
+            from .commands import CommandRunner
+            self._front_end = CommandRunner(self)
+        self._front_end.execute(line)
+
+    def run(self, steps: int, progress: bool | None = None) -> None:
+        """Advance ``steps`` time steps; ``run(0)`` only computes forces (as LAMMPS)."""
+        steps = int(steps)
+        if steps < 0:
+            raise InputError(f"run needs a number of steps >= 0, got {steps}", command="run")
+        self._setup()
+        if steps == 0:
+            return
+        show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
+        if show:
+            self._run_with_progress(steps)
+        else:
+            for _ in range(steps):
+                self._advance()
+        self._end_of_run_checks()
+
+    def _run_with_progress(self, steps: int) -> None:
+        from rich.progress import (BarColumn, Progress, TaskProgressColumn, TextColumn,
+                                   TimeRemainingColumn)
+        columns = (TextColumn("step {task.fields[step]}"), BarColumn(), TaskProgressColumn(),
+                   TextColumn("{task.fields[rate]} steps/s"), TextColumn("t = {task.fields[t]}"),
+                   TimeRemainingColumn())
+        start = time.perf_counter()
+        with Progress(*columns, transient=False) as bar:
+            task = bar.add_task("run", total=steps, step=self.step, rate="-", t=f"{self.time:.4g}")
+            done = 0
+            last = start
+            while done < steps:
+                self._advance()
+                done += 1
+                now = time.perf_counter()
+                if now - last > 0.2 or done == steps:
+                    rate = done / max(now - start, 1e-12)
+                    bar.update(task, completed=done, step=self.step, rate=f"{rate:.0f}",
+                               t=f"{self.time:.4g}")
+                    last = now
+
+    def _setup(self) -> None:
+        if self.box is None:
+            raise InputError("create the box before running", command="run")
+        s = self.state
+        if self.pair is not None:
+            self.pair.setup(self)
+        for fix in self.fixes.values():
+            fix.setup(self)
+        r_max = float(s.radius.max()) if s.n else 0.0
+        self.neighbor.reach = self.pair.reach(r_max) if self.pair is not None else 0.0
+        self.neighbor.build(self.state, self.box)
+        self._compute_forces(update=False)
+        self._report_setup()
+        for name in self.materials.unused():
+            self.warn(f"material property '{name}' is defined but no model uses it")
+
+    def _compute_forces(self, update: bool) -> None:
+        s = self.state
+        if self.pair is not None and s.n:
+            self.pair.compute(self, update)
+        else:
+            s.f[:] = 0.0
+            s.torque[:] = 0.0
+        for fix in self.fixes.values():
+            fix.post_force(self, update)
+
+    def _advance(self) -> None:
+        for fix in self.fixes.values():
+            fix.initial_integrate(self)
+        if self.neighbor.needs_rebuild(self.state):
+            self.neighbor.build(self.state, self.box)
+        self._compute_forces(update=True)
+        for fix in self.fixes.values():
+            fix.final_integrate(self)
+        self.step += 1
+        self.time += self.dt
+        self._check_state()
+
+    def _check_state(self) -> None:
+        s = self.state
+        box = self.box
+        i, why = kernels.first_bad(s.x, s.v, s.omega, box.lo, box.hi, box.fixed)
+        if i < 0:
+            return
+        pid = int(s.id[i])
+        cause = self._likely_cause()
+        if why == 1:
+            msg = (f"step {self.step}: particle {pid} has a non-finite position or velocity "
+                   f"(NaN/inf); likely cause: {cause}")
+        else:
+            ax = int(np.flatnonzero(box.fixed & ((s.x[i] < box.lo) | (s.x[i] > box.hi)))[0])
+            msg = (f"step {self.step}: particle {pid} left the fixed boundary along "
+                   f"{'xyz'[ax]} ({'xyz'[ax]} = {s.x[i, ax]:.6g}, box {box.lo[ax]:.6g} to "
+                   f"{box.hi[ax]:.6g}); likely cause: {cause}, or no wall keeps the particles "
+                   "inside")
+        raise SimulationError(msg, step=self.step, particle_id=pid)
+
+    def _likely_cause(self) -> str:
+        frac = self.dt / self.rayleigh_time() if self.state.n else float("nan")
+        return (f"the time step {self.dt:g} is too large ({100 * frac:.0f}% of the Rayleigh "
+                "time; keep it below 20%) or particles started overlapping")
+
+    # -- reports --------------------------------------------------------------------------
+    def rayleigh_time(self) -> float:
+        """Rayleigh time of the smallest particle (spec §9)."""
+        s = self.state
+        i = int(np.argmin(s.radius))
+        t = int(s.type[i]) - 1
+        E = self.materials.per_type("youngsModulus", self.ntypes)[t]
+        nu = self.materials.per_type("poissonsRatio", self.ntypes)[t]
+        return rayleigh_time(float(s.radius[i]), float(s.density[i]), E, nu)
+
+    def _typical_radius(self) -> np.ndarray:
+        s = self.state
+        out = np.zeros(self.ntypes)
+        for t in range(self.ntypes):
+            sel = s.type == t + 1
+            out[t] = s.radius[sel].mean() if sel.any() else 0.0
+        return out
+
+    def _report_setup(self) -> None:
+        if self.state.n == 0 or not self.materials.has("youngsModulus"):
+            return
+        key = (self.pair.model if self.pair else None, self.dt, self.ntypes,
+               tuple((f.id, getattr(f, "model", None)) for f in self.fixes.values()))
+        if key != self._summary_key:
+            self._summary_key = key
+            typical = self._typical_radius()
+            if self.pair is not None:
+                self.log(f"contact model: {self.pair.model.describe()}")
+                for line in pair_lines(self.pair.model, self.pair.coef, typical):
+                    self.log("  " + line)
+            for fix in self.fixes.values():
+                if isinstance(fix, PlaneWall):
+                    for line in wall_lines(fix.id, fix.model, fix.coef, typical, fix.material_type):
+                        self.log("  " + line)
+        self._check_timestep(first=True)
+
+    def _check_timestep(self, first: bool) -> None:
+        t_r = self.rayleigh_time()
+        frac = self.dt / t_r
+        if first:
+            self.log(f"time step {self.dt:g} = {100 * frac:.3g}% of the Rayleigh time {t_r:.6g}")
+        if frac > 1.0:
+            self.warn(f"time step {self.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g}: "
+                      "the run is very likely unstable (keep it below 20%)", once=False)
+        elif frac > 0.2 and first:
+            self.warn(f"time step {self.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g} "
+                      "(recommended: below 20%)")
+        v_max = float(kernels.max_speed(self.state.v))
+        if first and v_max > 0.0 and self.pair is not None:
+            self._check_contact_time(v_max)
+
+    def _check_contact_time(self, v_max: float) -> None:
+        s = self.state
+        i = int(np.argmin(s.radius))
+        t = int(s.type[i]) - 1
+        c = self.pair.coef[t, t]
+        R = 0.5 * float(s.radius[i])
+        m = 0.5 * float(s.mass[i])
+        t_hertz = 2.87 * (m * m / (R * c[C.E_STAR] ** 2 * v_max)) ** 0.2
+        self.log(f"Hertz contact time at the current largest speed {v_max:.4g}: {t_hertz:.4g} "
+                 f"(time step = {100 * self.dt / t_hertz:.3g}% of it)")
+        if self.dt > 0.1 * t_hertz:
+            self.warn(f"time step {self.dt:g} exceeds 10% of the Hertz contact time {t_hertz:.4g}")
+        if self.pair.model.normal == "jkr/general":
+            dc = critical_overlap(c, R)
+            if self.dt * v_max > 0.1 * dc:
+                self.warn(f"time step x largest speed = {self.dt * v_max:.3g} exceeds 10% of the "
+                          f"JKR critical overlap {dc:.3g}: the adhesive neck is not resolved")
+
+    def _end_of_run_checks(self) -> None:
+        if self.state.n and self.materials.has("youngsModulus"):
+            if self.dt / self.rayleigh_time() > 1.0:
+                self._check_timestep(first=False)
+
+    # -- reading results ------------------------------------------------------------------
+    def extract(self, name: str) -> np.ndarray:
+        """Copy of a per-particle array ordered by particle id (LAMMPS-module convention)."""
+        if name not in EXTRACTABLE:
+            raise unknown("per-particle quantity", name, EXTRACTABLE)
+        return self.state.by_id(name)
+
+    def contact_stats(self) -> dict:
+        """Contacts of the current list: count, mean coordination, contacts in the JKR neck."""
+        s = self.state
+        nl = self.neighbor
+        per, neck = contact_counts(s.x, s.radius, nl.start, nl.j, nl.image, nl.shifts, nl.hist)
+        total = int(per.sum() // 2)
+        return {"contacts": total, "coordination": float(per.mean()) if s.n else 0.0,
+                "neck_contacts": int(neck), "per_particle": per}

@@ -1,0 +1,3 @@
+from .primitive import PlaneWall
+
+__all__ = ["PlaneWall"]
