@@ -11,6 +11,7 @@ import sys
 import time
 from typing import Iterable
 
+import numba
 import numpy as np
 
 from .contact import coefficients as C
@@ -31,6 +32,8 @@ from .walls.primitive import PlaneWall
 
 _DEFAULT_SKIN = {"si": 0.001, "cgs": 0.1}        # LAMMPS defaults
 _DEFAULT_DT = {"si": 1e-8, "cgs": 1e-8}
+# below this many particles a parallel launch costs more than it saves (and waits on any busy core)
+_SERIAL_BELOW = 2000
 EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass", "density", "image")
 _MAX_GROUPS = 32
 
@@ -65,6 +68,7 @@ class Simulation:
         self._warned: set[str] = set()
         self._summary_key = None
         self._front_end = None   # created on first command()
+        self.threads: int | None = None   # None: numba's default (all cores)
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
@@ -199,16 +203,22 @@ class Simulation:
         steps = int(steps)
         if steps < 0:
             raise InputError(f"run needs a number of steps >= 0, got {steps}", command="run")
-        self._setup()
-        if steps == 0:
-            return
-        show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
-        if show:
-            self._run_with_progress(steps)
-        else:
-            for _ in range(steps):
-                self._advance()
-        self._end_of_run_checks()
+        previous = numba.get_num_threads()
+        threads = self.threads or numba.config.NUMBA_NUM_THREADS
+        numba.set_num_threads(1 if self.state.n < _SERIAL_BELOW else threads)
+        try:
+            self._setup()
+            if steps == 0:
+                return
+            show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
+            if show:
+                self._run_with_progress(steps)
+            else:
+                for _ in range(steps):
+                    self._advance()
+            self._end_of_run_checks()
+        finally:
+            numba.set_num_threads(previous)
 
     def _run_with_progress(self, steps: int) -> None:
         from rich.progress import (BarColumn, Progress, TaskProgressColumn, TextColumn,
@@ -290,7 +300,7 @@ class Simulation:
 
     def _likely_cause(self) -> str:
         frac = self.dt / self.rayleigh_time() if self.state.n else float("nan")
-        return (f"the time step {self.dt:g} is too large ({100 * frac:.0f}% of the Rayleigh "
+        return (f"the time step {self.dt:g} is too large ({100 * frac:.3g}% of the Rayleigh "
                 "time; keep it below 20%) or particles started overlapping")
 
     # -- reports --------------------------------------------------------------------------
@@ -327,7 +337,7 @@ class Simulation:
                 if isinstance(fix, PlaneWall):
                     for line in wall_lines(fix.id, fix.model, fix.coef, typical, fix.material_type):
                         self.log("  " + line)
-        self._check_timestep(first=True)
+            self._check_timestep(first=True)
 
     def _check_timestep(self, first: bool) -> None:
         t_r = self.rayleigh_time()
@@ -337,7 +347,7 @@ class Simulation:
         if frac > 1.0:
             self.warn(f"time step {self.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g}: "
                       "the run is very likely unstable (keep it below 20%)", once=False)
-        elif frac > 0.2 and first:
+        elif frac > 0.2 * (1 + 1e-6) and first:
             self.warn(f"time step {self.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g} "
                       "(recommended: below 20%)")
         v_max = float(kernels.max_speed(self.state.v))

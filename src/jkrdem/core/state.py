@@ -39,6 +39,7 @@ class ParticleState:
 
     def __init__(self, capacity: int = 64):
         self.n = 0
+        self.layout_version = 0   # bumped whenever rows move, so index-based lists know to rebuild
         self._next_id = 1
         self._arrays: dict[str, np.ndarray] = {}
         self._fields: dict[str, tuple[tuple[int, ...], type]] = {}
@@ -56,6 +57,7 @@ class ParticleState:
                 new[: self.n] = old[: self.n]
             self._arrays[name] = new
         self._capacity = capacity
+        self._refresh_views()
 
     def reserve(self, capacity: int) -> None:
         if capacity > self._capacity:
@@ -84,11 +86,11 @@ class ParticleState:
     def field_names(self) -> list[str]:
         return list(self._fields)
 
-    def __getattr__(self, name: str) -> np.ndarray:
-        # only called when normal lookup fails: expose core fields as views
-        if name in _CORE_FIELDS:
-            return self._arrays[name][: self.n]
-        raise AttributeError(name)
+    def _refresh_views(self) -> None:
+        # core fields as plain attributes (views of the first n rows): the step loop reads them
+        # several times per step, so they must cost no more than an attribute lookup
+        for name in _CORE_FIELDS:
+            setattr(self, name, self._arrays[name][: self.n])
 
     # -- particles -----------------------------------------------------------------------
     def add(self, x, radius, density, *, type=1, v=None, omega=None, ids=None,
@@ -128,6 +130,8 @@ class ParticleState:
             if name not in _CORE_FIELDS:
                 a[name][s] = 0
         self.n += k
+        self._refresh_views()
+        self.layout_version += 1
         self.update_mass(s)
         self._next_id = max(self._next_id, int(ids.max()) + 1)
         return ids
@@ -141,6 +145,7 @@ class ParticleState:
         """Reorder every per-atom array so that new row k is old row order[k]."""
         for name, arr in self._arrays.items():
             arr[: self.n] = arr[: self.n][order]
+        self.layout_version += 1
 
     def index_of(self, ids) -> np.ndarray:
         """Current row of each id (raises InputError for unknown ids)."""

@@ -18,6 +18,8 @@ class NeighborList:
 
     ``reach`` is how far beyond touch a contact may persist (the largest JKR break distance);
     it must be set before a build. ``hist`` holds one history row per list entry.
+    ``every``/``check`` are LAMMPS' ``neigh_modify every N check yes|no``: consider a rebuild
+    every N steps, and with ``check`` only if some particle moved more than skin/2.
     """
 
     def __init__(self, skin: float, hist_len: int = HIST_LEN):
@@ -34,16 +36,24 @@ class NeighborList:
         self.hist = np.zeros((0, hist_len))
         self.shifts = np.zeros((27, 3))
         self.x_ref = np.zeros((0, 3))
+        self.every = 1
+        self.check = True
         self.builds = 0
-        self.lost_history = 0
-        self._n_built = -1
+        self._steps_since_build = 0
+        self._layout_built = -1
 
     @property
     def n_pairs(self) -> int:
         return int(self.start[-1])
 
     def needs_rebuild(self, state: ParticleState) -> bool:
-        if state.n != self._n_built:
+        """Called once per step, after the drift."""
+        if state.layout_version != self._layout_built:
+            return True   # rows were added, removed or reordered: indices are stale
+        self._steps_since_build += 1
+        if self._steps_since_build % self.every:
+            return False
+        if not self.check:
             return True
         return bool(cells.moved_beyond(state.x, self.x_ref, 0.5 * self.skin))
 
@@ -70,7 +80,6 @@ class NeighborList:
         keys, rows, low_first = old
         found = carry.restore(self.start, self.j, state.id, keys, rows, low_first, self.flip,
                               self.hist)
-        self.lost_history += keys.shape[0] - found
         if found != keys.shape[0]:
             raise SimulationError(
                 f"{keys.shape[0] - found} contacts lost their history at a neighbour rebuild "
@@ -78,14 +87,15 @@ class NeighborList:
                 "the time step is probably too large or the skin too small")
         self.shifts = cells.image_shifts(box.length, periodic)
         self.x_ref = state.x.copy()
-        self._n_built = n
+        self._layout_built = state.layout_version
         self._saved_ids = state.id.copy()
+        self._steps_since_build = 0
         self.builds += 1
 
     def _collect_by_saved_ids(self):
         """Active contacts of the current list, named by the ids saved at its build (rows may
         have been appended or removed since, ids stay)."""
-        if self._n_built < 0 or self.n_pairs == 0:
+        if self._layout_built < 0 or self.n_pairs == 0:
             return (np.zeros(0, dtype=np.int64), np.zeros((0, self.hist_len)),
                     np.zeros(0, dtype=np.bool_))
         return carry.collect(self.start, self.j, self._saved_ids, self.hist)

@@ -1,0 +1,100 @@
+"""Shared helpers of the command translators: splitting a line, numbers, argument counts."""
+from __future__ import annotations
+
+import math
+
+from ..core.errors import InputError, unknown
+
+
+def split_line(line: str) -> list[str]:
+    """Words of one command line: ``#`` starts a comment outside quotes; quotes group words."""
+    words: list[str] = []
+    cur: list[str] = []
+    quote = None
+    in_word = False
+    for ch in line:
+        if quote:
+            if ch == quote:
+                quote = None
+            else:
+                cur.append(ch)
+        elif ch == "#":
+            break
+        elif ch in "\"'":
+            quote, in_word = ch, True
+        elif ch.isspace():
+            if in_word:
+                words.append("".join(cur))
+                cur, in_word = [], False
+        else:
+            cur.append(ch)
+            in_word = True
+    if quote:
+        raise InputError(f"unterminated {quote} quote in: {line.strip()}", token=quote)
+    if in_word:
+        words.append("".join(cur))
+    return words
+
+
+def number(tok: str, what: str) -> float:
+    """A finite float, or InputError naming the token and what was expected."""
+    try:
+        value = float(tok)
+    except ValueError:
+        raise InputError(f"bad number '{tok}': expected {what}", token=tok) from None
+    if not math.isfinite(value):
+        raise InputError(f"bad number '{tok}': expected {what} (a finite number)", token=tok)
+    return value
+
+
+def integer(tok: str, what: str) -> int:
+    try:
+        return int(tok)
+    except ValueError:
+        raise InputError(f"bad integer '{tok}': expected {what}", token=tok) from None
+
+
+def expect(args: list[str], count: int | tuple[int, int | None], usage: str) -> None:
+    """Exactly ``count`` arguments, or a (min, max) range with max None for "at least min";
+    else InputError showing ``usage``."""
+    lo, hi = (count, count) if isinstance(count, int) else count
+    if len(args) < lo or (hi is not None and len(args) > hi):
+        want = (str(lo) if lo == hi else f"at least {lo}" if hi is None else f"{lo} to {hi}")
+        got = ": " + " ".join(args) if args else ""
+        raise InputError(f"expected {want} argument{'s' * (hi != 1)} ({usage}), got "
+                         f"{len(args)}{got}", token=args[-1] if args else None)
+
+
+def choice(tok: str, allowed, what: str) -> str:
+    if tok not in allowed:
+        raise unknown(what, tok, allowed)
+    return tok
+
+
+def yes_no(tok: str, what: str) -> bool:
+    return choice(tok, ("yes", "no"), what) == "yes"
+
+
+def keyword_pairs(args: list[str], allowed, what: str) -> list[tuple[str, str]]:
+    """``key value key value ...`` with every key in ``allowed``."""
+    pairs = []
+    for i in range(0, len(args), 2):
+        key = choice(args[i], allowed, what)
+        if i + 1 >= len(args):
+            raise InputError(f"keyword '{key}' needs a value", token=key)
+        pairs.append((key, args[i + 1]))
+    return pairs
+
+
+def options(runner, command: str, opts: list[str], allowed) -> dict[str, str]:
+    """Trailing ``key value`` options. ``units box|lattice`` is checked here: jkrdem has no
+    lattice, so both mean box units; without ``units box`` LAMMPS would use lattice units, which
+    is said once per command."""
+    given = dict(keyword_pairs(opts, allowed, f"{command} keyword"))
+    if "units" in allowed:
+        units = choice(given.get("units", "box"), ("box", "lattice"), f"{command} units")
+        if "units" not in given or units == "lattice":
+            why = "'units lattice'" if "units" in given else "no 'units box'"
+            runner.note(f"{command}-units", f"note: '{command}' with {why}: LAMMPS would use "
+                        "lattice units; jkrdem has no lattice and reads the values in box units")
+    return given

@@ -1,0 +1,116 @@
+"""``fix ID group style args...`` and ``unfix``. Each fix style is one translator
+``fix_<style>(runner, fix_id, group, args)`` registered in FIX_STYLES."""
+from __future__ import annotations
+
+from ..contact.model import parse_model
+from ..core.errors import InputError, unknown
+from ..integrate.fixes import Gravity, NVESphere
+from ..walls.primitive import PLANES, PlaneWall
+from .args import choice, expect, integer, number
+
+PROPERTY_KINDS = {"peratomtype": "peratomtype", "atomtype": "peratomtype",
+                  "peratomtypepair": "peratomtypepair", "atomtypepair": "peratomtypepair",
+                  "scalar": "scalar"}
+_LATER_WALLS = ("xcylinder", "ycylinder", "zcylinder")
+
+
+def fix_property_global(runner, fix_id, group, args):
+    usage = "fix ID group property/global NAME peratomtype|peratomtypepair|scalar values..."
+    if len(args) < 3:
+        expect(args, 3, usage)
+    name, kind, values = args[0], args[1], args[2:]
+    kind = PROPERTY_KINDS.get(kind) or choice(kind, ("peratomtype", "peratomtypepair", "scalar"),
+                                              "property/global style")
+    if kind == "peratomtypepair":
+        n = integer(values[0], "the number of atom types N of peratomtypepair")
+        if n < 1 or len(values) - 1 != n * n:
+            raise InputError(f"peratomtypepair {values[0]} needs N*N = {n * n} values after N, "
+                             f"got {len(values) - 1}", token=values[0])
+        values = [n] + [number(v, f"a value of {name}") for v in values[1:]]
+    else:
+        values = [number(v, f"a value of {name}") for v in values]
+    runner.sim.set_property(name, kind, values)
+    runner.property_fixes[fix_id] = name
+
+
+def fix_nve_sphere(runner, fix_id, group, args):
+    expect(args, 0, "fix ID group nve/sphere")
+    runner.sim.add_fix(NVESphere(fix_id, group))
+
+
+def fix_gravity(runner, fix_id, group, args):
+    usage = "fix ID group gravity g vector x y z"
+    if len(args) >= 2:
+        if args[1] in ("spherical", "chute"):
+            raise InputError(f"gravity style '{args[1]}' is not available yet in this version",
+                             token=args[1], allowed=["vector"], suggestion="")
+        choice(args[1], ("vector",), "gravity style")
+    expect(args, 5, usage)
+    g = number(args[0], "the gravity magnitude g")
+    d = [number(a, f"the {c} component of the gravity direction") for a, c in zip(args[2:], "xyz")]
+    runner.sim.add_fix(Gravity(fix_id, g, d, group))
+
+
+def fix_wall_gran(runner, fix_id, group, args):
+    usage = "fix ID group wall/gran model ... primitive type T xplane|yplane|zplane P"
+    if not args or args[0] != "model":
+        got = f"'{args[0]}'" if args else "nothing"
+        raise InputError(f"fix wall/gran needs 'model <normal> ...' first, got {got} (LIGGGHTS 3 "
+                         f"syntax: {usage})", token=args[0] if args else "wall/gran")
+    if "mesh" in args:
+        raise InputError("mesh walls are not available yet in this version", token="mesh")
+    if "primitive" not in args:
+        raise InputError("fix wall/gran needs 'primitive type T xplane|yplane|zplane P' after the "
+                         "model", token=args[-1])
+    at = args.index("primitive")
+    model = parse_model(args[:at])
+    rest = args[at + 1:]
+    if not rest or rest[0] != "type":
+        raise InputError("primitive wall needs 'type T' (the wall's material type) right after "
+                         f"'primitive' ({usage})", token=rest[0] if rest else "primitive")
+    if len(rest) < 4:
+        expect(rest, 4, "primitive type T xplane|yplane|zplane P")
+    t = integer(rest[1], "the wall's material type T")
+    plane = rest[2]
+    if plane in _LATER_WALLS:
+        raise InputError(f"primitive wall '{plane}' is not available yet in this version",
+                         token=plane, allowed=list(PLANES), suggestion="")
+    choice(plane, PLANES, "primitive wall")
+    position = number(rest[3], f"the {plane} position")
+    if len(rest) > 4:
+        raise InputError(f"unknown keyword '{rest[4]}' after the primitive wall (none are "
+                         "supported yet)", token=rest[4])
+    runner.sim.add_fix(PlaneWall(fix_id, model, plane, position, t, group))
+
+
+FIX_STYLES = {
+    "property/global": fix_property_global,
+    "nve/sphere": fix_nve_sphere,
+    "gravity": fix_gravity,
+    "wall/gran": fix_wall_gran,
+}
+
+
+def cmd_fix(runner, args):
+    if len(args) < 3:
+        expect(args, 3, "fix ID group style args...")
+    fix_id, group, style = args[:3]
+    if style not in FIX_STYLES:
+        raise unknown("fix style", style, FIX_STYLES)
+    runner.sim.group_bit(group)
+    runner.property_fixes.pop(fix_id, None)
+    FIX_STYLES[style](runner, fix_id, group, args[3:])
+
+
+def cmd_unfix(runner, args):
+    expect(args, 1, "unfix ID")
+    fix_id = args[0]
+    sim = runner.sim
+    if fix_id in runner.property_fixes:
+        name = runner.property_fixes.pop(fix_id)
+        runner.sim.log(f"note: unfix {fix_id}: material property '{name}' stays defined "
+                       "(jkrdem keeps material properties once set)")
+        return
+    if fix_id not in sim.fixes:
+        raise unknown("fix ID", fix_id, list(sim.fixes) + list(runner.property_fixes))
+    sim.unfix(fix_id)

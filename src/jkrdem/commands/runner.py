@@ -1,0 +1,67 @@
+"""The command front end: one LIGGGHTS/LAMMPS command line at a time onto the Python API."""
+from __future__ import annotations
+
+from ..core.errors import JkrdemError, SourceLocation, unknown
+from . import fixes, pair, particles, setup
+from .args import split_line
+
+# name -> translator(runner, args). The script layer (variables, include, loops) reuses these.
+COMMANDS = {
+    "units": setup.cmd_units,
+    "atom_style": setup.cmd_atom_style,
+    "atom_modify": setup.cmd_atom_modify,
+    "newton": setup.cmd_newton,
+    "communicate": setup.cmd_communicate,
+    "comm_modify": setup.cmd_comm_modify,
+    "processors": setup.cmd_processors,
+    "neigh_modify": setup.cmd_neigh_modify,
+    "boundary": setup.cmd_boundary,
+    "region": setup.cmd_region,
+    "create_box": setup.cmd_create_box,
+    "neighbor": setup.cmd_neighbor,
+    "soft_particles": setup.cmd_soft_particles,
+    "timestep": setup.cmd_timestep,
+    "run": setup.cmd_run,
+    "create_atoms": particles.cmd_create_atoms,
+    "group": particles.cmd_group,
+    "set": particles.cmd_set,
+    "velocity": particles.cmd_velocity,
+    "fix": fixes.cmd_fix,
+    "unfix": fixes.cmd_unfix,
+    "pair_style": pair.cmd_pair_style,
+    "pair_coeff": pair.cmd_pair_coeff,
+}
+
+
+class CommandRunner:
+    """Runs command lines on a :class:`~jkrdem.Simulation`, as the LAMMPS module's ``command``.
+
+    ``notes`` remembers which compatibility notes were logged already (each is said once);
+    ``property_fixes`` maps the IDs of ``fix property/global`` to the property they set.
+    """
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.notes: set[str] = set()
+        self.property_fixes: dict[str, str] = {}
+
+    def note(self, key: str, text: str) -> None:
+        if key not in self.notes:
+            self.notes.add(key)
+            self.sim.log(text)
+
+    def execute(self, line: str, location: SourceLocation | None = None) -> None:
+        try:
+            words = split_line(line)
+        except JkrdemError as err:
+            raise err.located(location) from None
+        if not words:
+            return
+        name, args = words[0], words[1:]
+        translator = COMMANDS.get(name)
+        if translator is None:
+            raise unknown("command", name, COMMANDS).located(location)
+        try:
+            translator(self, args)
+        except JkrdemError as err:
+            raise err.located(location, command=name)

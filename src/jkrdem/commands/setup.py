@@ -1,0 +1,197 @@
+"""Box, units, neighbour and run commands, and the ones accepted only for compatibility."""
+from __future__ import annotations
+
+from ..core.errors import InputError, unknown
+from ..core.region import Block, Cylinder, Sphere
+from .args import choice, expect, integer, keyword_pairs, number, options, yes_no
+
+ATOM_STYLES = ("granular", "sphere")
+_UNBOUNDED = ("INF", "-INF", "EDGE")
+
+
+def cmd_units(runner, args):
+    expect(args, 1, "units si|cgs")
+    runner.sim.set_units(args[0])
+
+
+def cmd_atom_style(runner, args):
+    expect(args, (1, None), "atom_style granular|sphere")
+    choice(args[0], ATOM_STYLES, "atom style")
+    if len(args) > 1:
+        raise InputError(f"atom_style {args[0]} takes no further arguments, got '{args[1]}'",
+                         token=args[1])
+
+
+def cmd_atom_modify(runner, args):
+    expect(args, (2, None), "atom_modify map array | sort Nfreq binsize")
+    i = 0
+    while i < len(args):
+        key = choice(args[i], ("map", "sort"), "atom_modify keyword")
+        if key == "map":
+            expect(args[i + 1:i + 2], 1, "atom_modify map array|hash|yes")
+            choice(args[i + 1], ("array", "hash", "yes"), "atom_modify map style")
+            i += 2
+        else:
+            expect(args[i + 1:i + 3], 2, "atom_modify sort Nfreq binsize")
+            integer(args[i + 1], "the sort interval Nfreq")
+            number(args[i + 2], "the sort bin size")
+            i += 3
+    runner.note("atom_modify", "note: 'atom_modify' has no effect in jkrdem (particles are always "
+                "found by id and sorted at every neighbour rebuild)")
+
+
+def cmd_newton(runner, args):
+    expect(args, (1, 2), "newton on|off [on|off]")
+    for a in args:
+        choice(a, ("on", "off"), "newton setting")
+    runner.note("newton", "note: 'newton' has no effect in jkrdem (single process: every contact "
+                "is computed once and acts on both particles)")
+
+
+def _communication(runner, name, args, allowed):
+    i = 0
+    while i < len(args):
+        key = choice(args[i], allowed, f"{name} keyword")
+        if key in ("single", "multi"):
+            i += 1
+            continue
+        if i + 1 >= len(args):
+            raise InputError(f"keyword '{key}' needs a value", token=key)
+        value = args[i + 1]
+        if key == "vel":
+            yes_no(value, f"{name} vel")
+        elif key == "mode":
+            choice(value, ("single", "multi"), f"{name} mode")
+        else:
+            number(value, f"the {name} cutoff")
+        i += 2
+    runner.note(name, f"note: '{name}' has no effect in jkrdem (single process; ghost velocities "
+                "are always available)")
+
+
+def cmd_communicate(runner, args):
+    expect(args, (1, None), "communicate single|multi [vel yes|no] [cutoff X]")
+    choice(args[0], ("single", "multi"), "communicate style")
+    _communication(runner, "communicate", args[1:], ("vel", "cutoff"))
+
+
+def cmd_comm_modify(runner, args):
+    _communication(runner, "comm_modify", args, ("mode", "vel", "cutoff"))
+
+
+def cmd_processors(runner, args):
+    expect(args, (3, None), "processors Px Py Pz [keyword ...]")
+    for a in args[:3]:
+        if a != "*" and not (a.isdigit() and int(a) > 0):
+            raise InputError(f"bad processor count '{a}': expected * or a positive integer",
+                             token=a)
+    if args[3:]:
+        choice(args[3], ("grid", "map", "part", "file", "numa_nodes"), "processors keyword")
+    runner.note("processors", "note: 'processors' has no effect in jkrdem (single process)")
+
+
+def cmd_neigh_modify(runner, args):
+    allowed = ("delay", "every", "check", "once", "one", "page", "binsize",
+               "contact_distance_factor")
+    for key, value in keyword_pairs(args, allowed, "neigh_modify keyword"):
+        if key in ("check", "once"):
+            yes_no(value, f"neigh_modify {key}")
+        elif key in ("delay", "every", "one", "page"):
+            n = integer(value, f"neigh_modify {key} N (an integer)")
+            if n < (0 if key == "delay" else 1):
+                raise InputError(f"neigh_modify {key} must be >= {int(key != 'delay')}, got {n}",
+                                 token=value)
+        else:
+            number(value, f"neigh_modify {key} value")
+    runner.note("neigh_modify", "note: 'neigh_modify' has no effect in jkrdem: it checks every "
+                "step and rebuilds the neighbour list when a particle moved more than skin/2 "
+                "(as delay 0 every 1 check yes)")
+
+
+def cmd_boundary(runner, args):
+    expect(args, 3, "boundary x y z, each p, f, m or s")
+    runner.sim.set_boundary(args)
+
+
+def _coord(tok: str, what: str) -> float:
+    if tok in _UNBOUNDED:
+        raise InputError(f"region bound '{tok}' is not supported yet in jkrdem; give {what} as a "
+                         "number", token=tok)
+    return number(tok, what)
+
+
+def cmd_region(runner, args):
+    expect(args, (2, None), "region ID block|sphere|cylinder args ... [units box]")
+    rid, style, rest = args[0], args[1], args[2:]
+    if rid in runner.sim.regions:
+        raise InputError(f"region ID '{rid}' is used already", token=rid)
+    if style == "block":
+        usage = "region ID block xlo xhi ylo yhi zlo zhi [units box]"
+        _enough(rest, 6, usage)
+        v = [_coord(t, f"{n} of the block") for t, n in
+             zip(rest, ("xlo", "xhi", "ylo", "yhi", "zlo", "zhi"))]
+        region, opts = Block(v[0::2], v[1::2]), rest[6:]
+    elif style == "sphere":
+        _enough(rest, 4, "region ID sphere x y z radius [units box]")
+        v = [_coord(t, f"the sphere {n}") for t, n in zip(rest, ("x", "y", "z", "radius"))]
+        region, opts = Sphere(v[:3], v[3]), rest[4:]
+    elif style == "cylinder":
+        _enough(rest, 6, "region ID cylinder x|y|z c1 c2 radius lo hi [units box]")
+        axis = choice(rest[0], ("x", "y", "z"), "cylinder axis")
+        v = [_coord(t, f"the cylinder {n}") for t, n in
+             zip(rest[1:6], ("c1", "c2", "radius", "lo", "hi"))]
+        region, opts = Cylinder(axis, *v), rest[6:]
+    else:
+        raise unknown("region style", style, ("block", "cylinder", "sphere"))
+    options(runner, "region", opts, ("units",))
+    runner.sim.regions[rid] = region
+
+
+def _enough(rest, n, usage):
+    if len(rest) < n:
+        expect(rest, n, usage)
+
+
+def cmd_create_box(runner, args):
+    expect(args, 2, "create_box N regionID")
+    n = integer(args[0], "the number of atom types N")
+    regions = runner.sim.regions
+    if args[1] not in regions:
+        raise unknown("region ID", args[1], regions)
+    lo, hi = regions[args[1]].bounds()
+    runner.sim.create_box(lo, hi, n)
+
+
+def cmd_neighbor(runner, args):
+    expect(args, 2, "neighbor skin bin")
+    skin = number(args[0], "the neighbour skin distance")
+    choice(args[1], ("bin",), "neighbor style")
+    runner.sim.set_neighbor(skin)
+
+
+def cmd_soft_particles(runner, args):
+    expect(args, 1, "soft_particles yes|no")
+    runner.sim.set_soft_particles(yes_no(args[0], "soft_particles setting"))
+
+
+def cmd_timestep(runner, args):
+    expect(args, 1, "timestep dt")
+    dt = number(args[0], "the time step (a positive number)")
+    if dt <= 0:
+        raise InputError(f"time step must be positive, got '{args[0]}'", token=args[0])
+    runner.sim.dt = dt
+
+
+def cmd_run(runner, args):
+    expect(args, (1, 2), "run N [upto]")
+    n = integer(args[0], "the number of steps N")
+    sim = runner.sim
+    if len(args) == 2:
+        choice(args[1], ("upto",), "run keyword")
+        if n < sim.step:
+            raise InputError(f"run {n} upto: the simulation is at step {sim.step} already",
+                             token=args[0])
+        n -= sim.step
+    elif n < 0:
+        raise InputError(f"run needs a number of steps >= 0, got '{args[0]}'", token=args[0])
+    sim.run(n)
