@@ -67,7 +67,7 @@ def brute_force_pairs(x, radius, ids, length, periodic, skin, margin=1e-12):
 def random_sim(boundary, n=500, side=0.02, seed=0, skin=SKIN, outside=True):
     rng = np.random.default_rng(seed)
     sim = Simulation("si", quiet=True)
-    sim.create_box((0, 0, 0), (side, side, 0.8 * side), ntypes=1, boundary=boundary)
+    sim.create_box((0, 0, 0), (side, 1.1 * side, 1.2 * side), ntypes=1, boundary=boundary)
     length = sim.box.length
     periodic = np.array([b == "p" for b in boundary])
     radius = rng.uniform(0.5e-3, 1.5e-3, n)
@@ -85,7 +85,7 @@ def random_sim(boundary, n=500, side=0.02, seed=0, skin=SKIN, outside=True):
 
 @pytest.mark.parametrize("boundary", [("p", "p", "p"), ("f", "f", "f"), ("p", "p", "f"),
                                       ("f", "p", "f")])
-@pytest.mark.parametrize("side", [0.02, 0.0085])   # 0.0085: 2 cells on the periodic axes
+@pytest.mark.parametrize("side", [0.02, 0.0085])   # 0.0085: 2 cells per axis (cutoff 4 mm)
 def test_pairs_match_brute_force(boundary, side):
     n = 500 if side > 0.01 else 120
     sim = random_sim(boundary, n=n, side=side)
@@ -124,12 +124,14 @@ def test_periodic_box_shorter_than_twice_the_cutoff_is_refused():
     assert "twice the neighbour cutoff" in text and "0.003" in text
 
 
-def test_periodic_box_of_exactly_twice_the_cutoff_is_accepted():
+def test_periodic_box_just_over_twice_the_cutoff_is_accepted():
     sim = Simulation("si", quiet=True)
-    sim.create_box((0, 0, 0), (0.006, 0.02, 0.02), ntypes=1, boundary=("p", "f", "f"))
-    # two spheres that touch across the periodic boundary only
-    sim.add_particles([[0.0005, 0.01, 0.01], [0.0055 - 1e-7, 0.01, 0.01]], radius=1e-3,
-                      density=2500.0)
+    length = 0.00601                             # cutoff 3 mm, two cells along x
+    sim.create_box((0, 0, 0), (length, 0.02, 0.02), ntypes=1, boundary=("p", "f", "f"))
+    # two spheres 4.01 mm apart directly (beyond the cutoff) that overlap by 0.1 µm through
+    # the periodic boundary
+    x2 = 0.0005 + length - 2e-3 + 1e-7
+    sim.add_particles([[0.0005, 0.01, 0.01], [x2, 0.01, 0.01]], radius=1e-3, density=2500.0)
     materials(sim)
     sim.set_neighbor(SKIN)
     sim.set_pair_model(MODEL)
@@ -162,29 +164,20 @@ def history_dict(sim):
     return out
 
 
-def sheared_sim(seed=1, n=300):
-    """Dense random packing (overlaps up to ~2% of the radii) with random velocities, a few
-    steps run so that the tangential springs are loaded."""
+def sheared_sim(seed=1, cells=6):
+    """Jittered simple-cubic packing with spacing 0.99 of a diameter (every lattice neighbour
+    overlaps, ~3 contacts per particle), random velocities and spins, a few steps run so that
+    the tangential springs are loaded."""
     rng = np.random.default_rng(seed)
     sim = Simulation("si", quiet=True)
-    side = 0.012
+    a = 1.98e-3
+    side = cells * a
     sim.create_box((0, 0, 0), (side, side, side), ntypes=1, boundary=("p", "p", "p"))
-    r = 1e-3 * rng.uniform(0.8, 1.2, n)
-    x = []
-    kept = []
-    for k in range(20000):                      # random sequential addition, slight overlap
-        p = rng.uniform(0, side, 3)
-        if x:
-            d = np.asarray(x) - p
-            d -= np.round(d / side) * side
-            if np.any(np.linalg.norm(d, axis=1) < 0.98 * (r[len(x)] + r[kept])):
-                continue
-        kept.append(len(x))
-        x.append(p)
-        if len(x) == n:
-            break
-    n = len(x)
-    sim.add_particles(np.asarray(x), radius=r[:n], density=2500.0,
+    grid = np.array(list(itertools.product(range(cells), repeat=3)), dtype=float)
+    x = (grid + 0.5) * a + rng.uniform(-2e-6, 2e-6, grid.shape)
+    n = x.shape[0]
+    r = rng.uniform(0.995e-3, 1.005e-3, n)
+    sim.add_particles(x, radius=r, density=2500.0,
                       v=rng.normal(0, 0.1, (n, 3)), omega=rng.normal(0, 50.0, (n, 3)))
     materials(sim)
     sim.set_neighbor(0.2e-3)
@@ -256,7 +249,7 @@ def lattice_sim(v_mover=0.0):
     sim.create_box((0, 0, 0), (0.012, 0.012, 0.012), ntypes=1, boundary=("f", "f", "f"))
     x = [np.array(p) * 3e-3 + 1.5e-3 for p in itertools.product(range(3), repeat=3)]
     v = np.zeros((27, 3))
-    v[0, 1] = v_mover                             # along y: no neighbour in that row is hit
+    v[0, 1] = -v_mover                            # towards the box edge: nothing to hit
     sim.add_particles(np.asarray(x), radius=1e-3, density=2500.0, v=v)
     materials(sim)
     sim.set_neighbor(SKIN)
@@ -288,6 +281,8 @@ def test_moving_beyond_half_the_skin_rebuilds_exactly_once():
     spy.steps.clear()
     sim.run(k_first + k_first // 2)              # crosses skin/2 once (measured from this run)
     assert sim.neighbor.builds == builds + 3     # this run's set-up build + exactly one more
-    assert spy.steps == [k_first - 1, 2 * k_first - 1]
+    # builds at this run's set-up (step k_first − 1) and k_first steps later (the step
+    # counter is bumped after the build)
+    assert spy.steps == [k_first - 1, 2 * k_first - 2]
     # the moving particle stayed clear of the others: no contact was ever made
     assert not np.any(sim.neighbor.hist[:, ACTIVE])

@@ -1,0 +1,67 @@
+import numpy as np
+import pytest
+
+import jkrdem
+from jkrdem.core.box import Box
+from jkrdem.core.state import ParticleState
+
+
+def test_state_grows_and_keeps_everything():
+    s = ParticleState(capacity=2)
+    x = np.random.default_rng(0).random((50, 3))
+    ids = s.add(x[:3], radius=1.0, density=2.0)
+    s.add_field("extra", (2,))
+    s.field("extra")[:] = [[1, 2], [3, 4], [5, 6]]
+    s.add(x[3:], radius=np.linspace(1, 2, 47), density=3.0, type=1)
+    assert s.n == 50 and s.x.shape == (50, 3)
+    assert np.array_equal(s.x, x)
+    assert np.array_equal(s.field("extra")[:3], [[1, 2], [3, 4], [5, 6]])
+    assert np.all(s.field("extra")[3:] == 0)
+    assert list(ids) == [1, 2, 3] and s.id[-1] == 50
+    assert s.mass[0] == pytest.approx(2.0 * 4 / 3 * np.pi)
+
+
+def test_permute_moves_every_field_and_by_id_undoes_it():
+    s = ParticleState()
+    rng = np.random.default_rng(1)
+    s.add(rng.random((20, 3)), radius=rng.uniform(1, 2, 20), density=1.0)
+    s.add_field("h", (5,))
+    s.field("h")[:, 0] = s.id
+    before = {name: s.by_id(name) for name in ("x", "radius", "mass", "h")}
+    version = s.layout_version
+    s.permute(rng.permutation(20))
+    assert s.layout_version != version
+    assert np.array_equal(s.field("h")[:, 0], s.id)      # the extra field moved with the rows
+    for name, arr in before.items():
+        assert np.array_equal(s.by_id(name), arr)
+
+
+def test_duplicate_ids_refused():
+    s = ParticleState()
+    s.add([[0, 0, 0]], 1.0, 1.0, ids=[5])
+    with pytest.raises(jkrdem.InputError):
+        s.add([[1, 0, 0]], 1.0, 1.0, ids=[5])
+
+
+def test_boundary_styles():
+    b = Box((0, 0, 0), (1, 2, 3), ("p", "f", "m"))
+    assert b.periodic.tolist() == [True, False, False]
+    assert b.fixed.tolist() == [False, True, False]
+    # 'm' follows the particles but never shrinks below the initial bounds
+    b.shrink_wrap(np.array([[0.5, 1.0, 5.0]]), np.array([0.1]))
+    assert b.hi[2] == pytest.approx(5.1) and b.lo[2] == 0.0
+    with pytest.raises(jkrdem.InputError) as ei:
+        Box((0, 0, 0), (1, 1, 1), ("p", "q", "f"))
+    assert "q" in str(ei.value)
+
+
+def test_shrink_wrapped_axis_lets_particles_fly():
+    """boundary p p m: a particle thrown upwards leaves the initial box without an error."""
+    sim = jkrdem.Simulation(quiet=True)
+    sim.create_box((0, 0, 0), (0.01, 0.01, 0.01), 1, boundary=("p", "p", "m"))
+    sim.add_particles([[0.005, 0.005, 0.005]], radius=1e-4, density=2500.0, v=[[0, 0, 1.0]])
+    sim.add_fix(jkrdem.NVESphere("nve"))
+    sim.dt = 1e-4
+    sim.run(200)
+    assert sim.extract("x")[0, 2] == pytest.approx(0.025)
+    assert sim.box.hi[2] >= 0.0251 - 1e-3      # grown at the rebuilds
