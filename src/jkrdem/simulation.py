@@ -129,7 +129,28 @@ class Simulation:
         self.pair = PairInteraction(model)
 
     def set_neighbor(self, skin: float) -> None:
+        """``neighbor skin bin``; keeps the rebuild schedule of ``neigh_modify``."""
+        old = self.neighbor
         self.neighbor = NeighborList(skin)
+        self.set_neighbor_schedule(old.every, old.delay, old.check)
+
+    def set_neighbor_schedule(self, every: int | None = None, delay: int | None = None,
+                              check: bool | None = None) -> None:
+        """``neigh_modify every N delay M check yes|no`` (None keeps the current value)."""
+        nl = self.neighbor
+        nl.every = nl.every if every is None else int(every)
+        nl.delay = nl.delay if delay is None else int(delay)
+        nl.check = nl.check if check is None else bool(check)
+
+    def set_velocity(self, rows, v, *, add: bool = False) -> None:
+        """``velocity GROUP set vx vy vz``: components given as None are left as they are."""
+        for d, value in enumerate(v):
+            if value is None:
+                continue
+            if add:
+                self.state.v[rows, d] += value
+            else:
+                self.state.v[rows, d] = value
 
     def add_fix(self, fix: Fix) -> Fix:
         if fix.id in self.fixes:

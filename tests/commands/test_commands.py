@@ -73,9 +73,15 @@ def test_compatibility_commands_note_once():
         "note: 'comm_modify' has no effect in jkrdem (single process; ghost velocities are "
         "always available)",
         "note: 'processors' has no effect in jkrdem (single process)",
-        "note: 'neigh_modify' has no effect in jkrdem: it checks every step and rebuilds the "
-        "neighbour list when a particle moved more than skin/2 (as delay 0 every 1 check yes)",
     ]
+
+
+def test_neigh_modify_sets_the_rebuild_schedule_and_survives_neighbor():
+    sim = sim_after("neigh_modify delay 2 every 3 check no", "neighbor 0.001 bin")
+    assert (sim.neighbor.every, sim.neighbor.delay, sim.neighbor.check) == (3, 2, False)
+    sim.command("neigh_modify page 100000 one 2000")
+    assert sim.messages[-1] == ("note: neigh_modify one, page has no effect in jkrdem (one "
+                                "process, lists sized automatically)")
 
 
 def test_units_neighbor_timestep_soft_particles():

@@ -132,12 +132,9 @@ def cmd_velocity(runner, args):
             expect(args, 5, "velocity GROUP set vx vy vz [sum yes|no] [units box]")
         given = options(runner, "velocity", args[5:], ("sum", "units"))
         add = choice(given.get("sum", "no"), ("yes", "no"), "velocity sum") == "yes"
-        for c, tok in zip("xyz", args[2:5]):
-            if tok == "NULL":
-                continue
-            value = number(tok, f"the v{c} component (or NULL)")
-            k = "xyz".index(c)
-            sim.state.v[rows, k] = (sim.state.v[rows, k] if add else 0.0) + value
+        v = [None if tok == "NULL" else number(tok, f"the v{c} component (or NULL)")
+             for c, tok in zip("xyz", args[2:5])]
+        sim.set_velocity(rows, v, add=add)
     elif style == "zero":
         expect(args[2:], 1, "velocity GROUP zero linear")
         if args[2] == "angular":

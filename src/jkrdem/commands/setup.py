@@ -93,19 +93,25 @@ def cmd_processors(runner, args):
 def cmd_neigh_modify(runner, args):
     allowed = ("delay", "every", "check", "once", "one", "page", "binsize",
                "contact_distance_factor")
+    settings = {}
     for key, value in keyword_pairs(args, allowed, "neigh_modify keyword"):
         if key in ("check", "once"):
-            yes_no(value, f"neigh_modify {key}")
+            settings[key] = yes_no(value, f"neigh_modify {key}")
         elif key in ("delay", "every", "one", "page"):
             n = integer(value, f"neigh_modify {key} N (an integer)")
             if n < (0 if key == "delay" else 1):
                 raise InputError(f"neigh_modify {key} must be >= {int(key != 'delay')}, got {n}",
                                  token=value)
+            settings[key] = n
         else:
-            number(value, f"neigh_modify {key} value")
-    runner.note("neigh_modify", "note: 'neigh_modify' has no effect in jkrdem: it checks every "
-                "step and rebuilds the neighbour list when a particle moved more than skin/2 "
-                "(as delay 0 every 1 check yes)")
+            settings[key] = number(value, f"neigh_modify {key} value")
+    runner.sim.set_neighbor_schedule(every=settings.get("every"), delay=settings.get("delay"),
+                                     check=settings.get("check"))
+    ignored = sorted(set(settings) - {"every", "delay", "check"})
+    if ignored:
+        runner.note("neigh_modify " + " ".join(ignored),
+                    f"note: neigh_modify {', '.join(ignored)} has no effect in jkrdem (one process, "
+                    "lists sized automatically)")
 
 
 def cmd_boundary(runner, args):

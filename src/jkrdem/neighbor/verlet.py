@@ -18,8 +18,9 @@ class NeighborList:
 
     ``reach`` is how far beyond touch a contact may persist (the largest JKR break distance);
     it must be set before a build. ``hist`` holds one history row per list entry.
-    ``every``/``check`` are LAMMPS' ``neigh_modify every N check yes|no``: consider a rebuild
-    every N steps, and with ``check`` only if some particle moved more than skin/2.
+    ``every``/``delay``/``check`` are LAMMPS' ``neigh_modify``: consider a rebuild every N steps
+    and not before ``delay`` steps since the last one, and with ``check`` only if some particle
+    moved more than skin/2.
     """
 
     def __init__(self, skin: float, hist_len: int = HIST_LEN):
@@ -37,6 +38,7 @@ class NeighborList:
         self.shifts = np.zeros((27, 3))
         self.x_ref = np.zeros((0, 3))
         self.every = 1
+        self.delay = 0
         self.check = True
         self.builds = 0
         self._steps_since_build = 0
@@ -51,7 +53,7 @@ class NeighborList:
         if state.layout_version != self._layout_built:
             return True   # rows were added, removed or reordered: indices are stale
         self._steps_since_build += 1
-        if self._steps_since_build % self.every:
+        if self._steps_since_build < self.delay or self._steps_since_build % self.every:
             return False
         if not self.check:
             return True
