@@ -100,7 +100,8 @@ def test_head_on_restitution_independent_of_speed(e, v):
     vel = sim.extract("v")
     separation = vel[1, 0] - vel[0, 0]
     # 1e-3: the dashpot of spec §1 gives exactly e in continuous time; what remains is the
-    # Verlet discretisation error at 500 steps per contact (measured ~1e-5), far below 1e-3.
+    # Verlet discretisation error at 500 steps per contact (measured 2e-5 to 3e-4, largest for
+    # e = 0.3 at 0.01 m/s); a wrong β, γ_n factor or m* moves e by more than 1e-3.
     assert separation / v == pytest.approx(e, abs=1e-3)
     # no motion off the axis and momentum zero: guards against a wrong normal
     assert np.all(vel[:, 1:] == 0.0)
@@ -132,9 +133,9 @@ def test_elastic_peak_force_and_contact_time(v):
     # 1%: counting whole steps resolves the duration to ~2 dt = 0.2% of t_c.
     assert np.count_nonzero(fx) * dt == pytest.approx(t_c, rel=1e-2)
     vel = sim.extract("v")
-    # elastic: the separation speed equals the approach speed (1e-4: Verlet error at 1000
-    # steps per contact, ~1e-6)
-    assert (vel[1, 0] - vel[0, 0]) / v == pytest.approx(1.0, abs=1e-4)
+    # elastic: the separation speed equals the approach speed (1e-6: Verlet error at 1000
+    # steps per contact, measured ~1e-8)
+    assert (vel[1, 0] - vel[0, 0]) / v == pytest.approx(1.0, abs=1e-6)
 
 
 def angular_momentum(sim, about=(0.0, 0.0, 0.0)):
@@ -209,7 +210,9 @@ def test_sphere_wall_oblique_angular_momentum_and_restitution():
         # and ∫ m ż v_t dt = ∫ δ F_t dt (by parts), so ΔL = ẑ × ∫ (δ/2) F_t dt: the mismatch of
         # the lever arm r − δ/2 with the centre-to-plane distance r − δ (δ/2) times the
         # tangential impulse. Hence |ΔL| ≤ (δ_max/2) ∫|F_t| dt ≤ (δ_max/2) m |Δv_t| and
-        # |ΔL|/|L| < δ_max/r.
+        # |ΔL|/|L| < δ_max/r. (About the *fixed* initial contact point L is not conserved even
+        # in theory: the sphere slides X ≈ v_t t_c during the contact, so the normal force acts
+        # off that point and afterwards m X v_z adds ~ e·2.94·δ_max/r relative.)
         v = sim.extract("v")[0]
         w = sim.extract("omega")[0]
         return MASS * np.cross([0.0, 0.0, RADIUS], v) + INERTIA * w

@@ -9,7 +9,6 @@ import pytest
 
 from jkrdem import InputError, NVESphere, Simulation
 from jkrdem.contact.history import ACTIVE, XI0, XI1, XI2
-from jkrdem.integrate.fixes import Fix
 
 MODEL = "model hertz tangential history"
 SKIN = 1e-3                    # the SI default skin; set explicitly so the tests do not rely on it
@@ -209,8 +208,9 @@ class BuildSpy:
     """Wraps a NeighborList's build to snapshot the history just before and after each build
     (the build sits between the drift and the force evaluation, so nothing else changes it)."""
 
-    def __init__(self, sim):
+    def __init__(self, sim, shuffle=None):
         self.sim = sim
+        self.shuffle = shuffle              # a Generator: also shuffle the rows before a build
         self.inner = sim.neighbor.build
         self.pairs = []
         self.steps = []
@@ -218,6 +218,8 @@ class BuildSpy:
 
     def __call__(self, state, box):
         before = history_dict(self.sim)
+        if self.shuffle is not None:
+            state.permute(self.shuffle.permutation(state.n))
         self.inner(state, box)
         self.pairs.append((before, history_dict(self.sim)))
         self.steps.append(self.sim.step)
@@ -226,7 +228,8 @@ class BuildSpy:
 def test_history_survives_rebuilds_during_a_run():
     sim = sheared_sim(seed=2)
     sim.neighbor.check = False                   # rebuild every step
-    spy = BuildSpy(sim)
+    # shuffle the rows before every build too, so the list order really changes each time
+    spy = BuildSpy(sim, shuffle=np.random.default_rng(3))
     builds = sim.neighbor.builds
     sim.run(15)
     assert sim.neighbor.builds == builds + 16    # the set-up build plus one per step
