@@ -68,7 +68,8 @@ class Simulation:
         self._warned: set[str] = set()
         self._summary_key = None
         self._front_end = None   # created on first command()
-        self.threads: int | None = None   # None: numba's default (all cores)
+        # None: all cores numba sees, but one thread below _SERIAL_BELOW particles
+        self.threads: int | None = None
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
@@ -225,8 +226,12 @@ class Simulation:
         if steps < 0:
             raise InputError(f"run needs a number of steps >= 0, got {steps}", command="run")
         previous = numba.get_num_threads()
-        threads = self.threads or numba.config.NUMBA_NUM_THREADS
-        numba.set_num_threads(1 if self.state.n < _SERIAL_BELOW else threads)
+        if self.threads is not None:
+            numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
+        elif self.state.n < _SERIAL_BELOW:
+            numba.set_num_threads(1)
+        else:
+            numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
         try:
             self._setup()
             if steps == 0:

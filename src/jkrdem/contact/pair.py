@@ -30,7 +30,7 @@ class PairInteraction:
         """Overwrite f and torque with the contact forces and torques."""
         s = sim.state
         nl = sim.neighbor
-        chunks = max(1, min(numba.get_num_threads(), s.n // 256 + 1))
+        chunks = max(1, min(numba.get_num_threads(), s.n // 64 + 1))
         if self._fbuf.shape[:2] != (chunks, s.n):
             self._fbuf = np.zeros((chunks, s.n, 3))
             self._tbuf = np.zeros((chunks, s.n, 3))
