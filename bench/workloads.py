@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 import jkrdem
-from jkrdem.io.lammps_data import read_sphere_data
+from jkrdem.io.lammps_data import SphereData, read_sphere_data
 
 HERE = Path(__file__).resolve().parent
 DATA_DIR = HERE / "data"
@@ -23,11 +23,12 @@ MODELS = {
 }
 
 
-def build(data_file: str | Path, model: str, *, crosscheck: bool = False,
+def build(data: str | Path | SphereData, model: str, *, crosscheck: bool = False,
           threads: int | None = None) -> jkrdem.Simulation:
-    """jkrdem set-up of a bench workload. ``crosscheck``: no damping, no friction and
-    ``breakAt pulloff``, the configuration compared force by force with LAMMPS."""
-    d = read_sphere_data(data_file)
+    """jkrdem set-up of a bench workload from a data file (or data already in memory).
+    ``crosscheck``: no damping, no friction and ``breakAt pulloff``, the configuration compared
+    force by force with LAMMPS."""
+    d = data if isinstance(data, SphereData) else read_sphere_data(data)
     sim = jkrdem.Simulation(units="si", quiet=True)
     sim.threads = threads
     sim.create_box(d.lo, d.hi, d.ntypes, boundary=("p", "p", "f"))

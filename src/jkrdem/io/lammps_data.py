@@ -3,6 +3,7 @@
 ``Velocities`` (id vx vy vz ωx ωy ωz)."""
 from __future__ import annotations
 
+import io
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,6 +27,12 @@ class SphereData:
     image: np.ndarray
     v: np.ndarray
     omega: np.ndarray
+
+
+def _table(rows: list[str]) -> np.ndarray:
+    """Parse rows of numbers in C (np.loadtxt), not through a Python list of lists."""
+    table = np.loadtxt(io.StringIO("\n".join(rows)), dtype=np.float64, ndmin=2)
+    return table
 
 
 def read_sphere_data(path: str | Path) -> SphereData:
@@ -64,7 +71,7 @@ def read_sphere_data(path: str | Path) -> SphereData:
     if natoms is None or ntypes is None or "Atoms" not in sections:
         raise InputError(f"{path}: not a LAMMPS data file with atom count, atom types and an "
                          "Atoms section", token=str(path))
-    atoms = np.array([row.split() for row in sections["Atoms"]], dtype=np.float64)
+    atoms = _table(sections["Atoms"])
     if atoms.shape != (natoms, 10) and atoms.shape != (natoms, 7):
         raise InputError(f"{path}: Atoms section has {atoms.shape[0]} rows of {atoms.shape[1]} "
                          f"columns; expected {natoms} rows of 7 or 10 (id type diameter density "
@@ -75,7 +82,7 @@ def read_sphere_data(path: str | Path) -> SphereData:
     v = np.zeros((natoms, 3))
     omega = np.zeros((natoms, 3))
     if "Velocities" in sections:
-        vel = np.array([row.split() for row in sections["Velocities"]], dtype=np.float64)
+        vel = _table(sections["Velocities"])
         vel = vel[np.argsort(vel[:, 0])]
         if vel.shape != (natoms, 7) or not np.array_equal(vel[:, 0], atoms[:, 0]):
             raise InputError(f"{path}: Velocities section does not match the atoms", token=str(path))
@@ -83,3 +90,42 @@ def read_sphere_data(path: str | Path) -> SphereData:
     return SphereData(ntypes, lo, hi, atoms[:, 0].astype(np.int64), atoms[:, 1].astype(np.int32),
                       0.5 * atoms[:, 2], atoms[:, 3], atoms[:, 4:7].copy(), image, v.copy(),
                       omega.copy())
+
+
+def write_sphere_data(path: str | Path, data: SphereData, title: str = "jkrdem") -> None:
+    """Write ``data`` as a LAMMPS data file (``Atoms # sphere`` and ``Velocities``), atomically."""
+    path = Path(path)
+    n = data.id.shape[0]
+    head = [f"LAMMPS data file written by {title}", "", f"{n} atoms", f"{data.ntypes} atom types", ""]
+    for ax, name in enumerate("xyz"):
+        head.append(f"{float(data.lo[ax])!r} {float(data.hi[ax])!r} {name}lo {name}hi")
+    atoms = np.column_stack([data.id, data.type, 2.0 * data.radius, data.density, data.x,
+                             data.image])
+    vel = np.column_stack([data.id, data.v, data.omega])
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as fh:
+        fh.write("\n".join(head) + "\n\nAtoms # sphere\n\n")
+        np.savetxt(fh, atoms, fmt=["%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g", "%.17g",
+                                   "%d", "%d", "%d"])
+        fh.write("\nVelocities\n\n")
+        np.savetxt(fh, vel, fmt=["%d"] + ["%.17g"] * 6)
+    tmp.replace(path)
+
+
+def tile(data: SphereData, nx: int, ny: int) -> SphereData:
+    """Periodic tiling nx × ny in x and y (as LAMMPS ``replicate nx ny 1``), ids renumbered."""
+    length = data.hi - data.lo
+    shifts = [(i, j) for j in range(ny) for i in range(nx)]
+    k = len(shifts)
+    off = np.repeat(np.array([(i * length[0], j * length[1], 0.0) for i, j in shifts]),
+                    data.id.shape[0], axis=0)
+    wrapped = data.lo + np.mod(data.x - data.lo, length)
+    wrapped[:, 2] = data.x[:, 2]
+    ids = np.concatenate([data.id + s * int(data.id.max()) for s in range(k)])
+    hi = data.hi.copy()
+    hi[0] = data.lo[0] + nx * length[0]
+    hi[1] = data.lo[1] + ny * length[1]
+    image = np.zeros((ids.shape[0], 3), dtype=np.int32)
+    return SphereData(data.ntypes, data.lo.copy(), hi, ids, np.tile(data.type, k),
+                      np.tile(data.radius, k), np.tile(data.density, k), np.tile(wrapped, (k, 1)) + off,
+                      image, np.tile(data.v, (k, 1)), np.tile(data.omega, (k, 1)))

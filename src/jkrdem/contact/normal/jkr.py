@@ -40,7 +40,9 @@ def sqrt_contact_radius(delta, R, cjkr, t_guess):
         dg = 4.0 * t2 * t / R - cjkr
         step = g / dg
         t -= step
-        if abs(step) <= 1e-15 * t:
+        # Newton converges quadratically: after a step of relative size 1e-8 the error is
+        # ~1e-16, so there is no need to pay for one more iteration to see it
+        if abs(step) <= 1e-8 * t:
             break
     return t
 
