@@ -34,3 +34,23 @@ def test_two_threads_match_one():
     for name in ("x", "v", "omega"):
         a, b = one.extract(name), two.extract(name)
         assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(a)), name
+
+
+def test_thread_advisor_leaves_busy_cores_alone(monkeypatch):
+    """Fake /proc readings: another process using one core's worth of CPU time → 1 thread;
+    nobody else → all threads."""
+    from jkrdem import parallel
+    clock = {"t": 0.0}
+    ticks = parallel.os.sysconf("SC_CLK_TCK")
+    readings = iter([(0, 0),                             # the constructor's readability probe
+                     (0, 0), (ticks * 1.0, 0),           # start(): others used 1 core for 1 s
+                     (ticks * 3.0, ticks * 1.0)])        # poll(): over 2 s, 1 s ours, 1 s others
+    monkeypatch.setattr(parallel, "_cpu_jiffies", lambda: next(readings))
+    monkeypatch.setattr(parallel.time, "monotonic", lambda: clock["t"])
+    monkeypatch.setattr(parallel.time, "sleep", lambda s: clock.__setitem__("t", clock["t"] + 1.0))
+    adv = parallel.ThreadAdvisor(2, interval=2.0)
+    assert adv.start() == 1
+    clock["t"] += 1.0
+    assert adv.poll() is None            # too soon
+    clock["t"] += 1.0
+    assert adv.poll() == 2               # others used half a core: 1.5 cores free → 2 threads

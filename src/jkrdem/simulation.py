@@ -28,6 +28,7 @@ from .core.units import get_units
 from .integrate import kernels
 from .integrate.fixes import Fix
 from .neighbor import NeighborList
+from .parallel import ThreadAdvisor
 from .walls.primitive import PlaneWall
 
 _DEFAULT_SKIN = {"si": 0.001, "cgs": 0.1}        # LAMMPS defaults
@@ -70,6 +71,7 @@ class Simulation:
         self._front_end = None   # created on first command()
         # None: all cores numba sees, but one thread below _SERIAL_BELOW particles
         self.threads: int | None = None
+        self._advisor = None
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
@@ -226,12 +228,15 @@ class Simulation:
         if steps < 0:
             raise InputError(f"run needs a number of steps >= 0, got {steps}", command="run")
         previous = numba.get_num_threads()
+        advisor = None
         if self.threads is not None:
             numba.set_num_threads(min(self.threads, numba.config.NUMBA_NUM_THREADS))
-        elif self.state.n < _SERIAL_BELOW:
+        elif self.state.n < _SERIAL_BELOW or steps == 0:
             numba.set_num_threads(1)
         else:
-            numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+            advisor = ThreadAdvisor(numba.config.NUMBA_NUM_THREADS)
+            numba.set_num_threads(advisor.start())
+        self._advisor = advisor
         try:
             self._setup()
             if steps == 0:
@@ -294,6 +299,10 @@ class Simulation:
             fix.post_force(self, update)
 
     def _advance(self) -> None:
+        if self._advisor is not None and self.step % 64 == 0:
+            advice = self._advisor.poll()
+            if advice is not None and advice != numba.get_num_threads():
+                numba.set_num_threads(advice)
         for fix in self.fixes.values():
             fix.initial_integrate(self)
         if self.neighbor.needs_rebuild(self.state):
