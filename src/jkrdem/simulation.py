@@ -39,6 +39,11 @@ EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass",
 _MAX_GROUPS = 32
 
 
+def _plain(value):
+    """JSON fallback for fingerprints: arrays as lists, anything else by its repr."""
+    return value.tolist() if isinstance(value, np.ndarray) else repr(value)
+
+
 class Simulation:
     """A DEM simulation. Build it from Python or with LIGGGHTS commands via :meth:`command`.
 
@@ -72,10 +77,20 @@ class Simulation:
         # None: all cores numba sees, but one thread below _SERIAL_BELOW particles
         self.threads: int | None = None
         self._advisor = None
+        # outputs (dumps, thermo) and computes, by ID; the script layer sets ``variables``
+        self.outputs: dict[str, object] = {}
+        self.computes: dict[str, object] = {}
+        self.variables = None
+        self.check_mode = False      # ``jkrdem check``: runs validate and set up, nothing more
+        self.log_stream = None       # a text file that receives every log line (log.jkrdem)
+        self._resume = None          # what the forces were computed for (see _can_resume)
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
         self.messages.append(text)
+        if self.log_stream is not None:
+            self.log_stream.write(text + "\n")
+            self.log_stream.flush()
         if not self.quiet:
             print(text, flush=True)
 
@@ -239,17 +254,66 @@ class Simulation:
         self._advisor = advisor
         try:
             self._setup()
-            if steps == 0:
+            if self.check_mode:
                 return
-            show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
-            if show:
-                self._run_with_progress(steps)
-            else:
-                for _ in range(steps):
-                    self._advance()
-            self._end_of_run_checks()
+            for out in list(self.outputs.values()):
+                out.start_run(self)
+            if steps:
+                show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
+                if show:
+                    self._run_with_progress(steps)
+                else:
+                    for _ in range(steps):
+                        self._advance()
+                self._end_of_run_checks()
+            for out in list(self.outputs.values()):
+                out.end_run(self)
+            self._remember_resume_point()
         finally:
             numba.set_num_threads(previous)
+
+    def add_output(self, output_id: str, output) -> None:
+        """A dump or thermo output: ``start_run``/``write``/``end_run``/``close``, ``every``."""
+        if output_id in self.outputs:
+            self.remove_output(output_id)
+        self.outputs[output_id] = output
+
+    def remove_output(self, output_id: str) -> None:
+        if output_id not in self.outputs:
+            raise unknown("dump ID", output_id, self.outputs)
+        self.outputs.pop(output_id).close()
+
+    # -- resuming without recomputing -----------------------------------------------------
+    def fingerprint(self) -> str:
+        """Everything the forces depend on besides the particle arrays, as a canonical string:
+        if it and the arrays are unchanged since the last step, the forces still hold."""
+        import json
+        mat = {k: v.tolist() for k, v in sorted(self.materials._values.items())}
+        return json.dumps([
+            self.units.name, self.box.lo.tolist(), self.box.hi.tolist(), list(self.box.boundary),
+            self.ntypes, self.pair.model.describe() if self.pair else None, mat,
+            self.materials.soft_particles, [f.fingerprint() for f in self.fixes.values()],
+            self.neighbor.skin, self.dt], default=_plain)
+
+    def _particle_snapshot(self) -> tuple:
+        s = self.state
+        return (s.layout_version, s.x.copy(), s.v.copy(), s.omega.copy(), s.radius.copy(),
+                s.mass.copy(), s.type.copy())
+
+    def _remember_resume_point(self) -> None:
+        self._resume = (self.fingerprint(), self._particle_snapshot())
+
+    def _can_resume(self) -> bool:
+        """True when nothing changed since the last step (or the restart file): then a new run
+        goes on from the stored forces and neighbour list, so ``run N; run N`` equals ``run 2N``
+        bit for bit (LAMMPS recomputes here, which changes the last digits)."""
+        if self._resume is None:
+            return False
+        fp, snap = self._resume
+        now = self._particle_snapshot()
+        if fp != self.fingerprint() or snap[0] != now[0]:
+            return False
+        return all(np.array_equal(a, b) for a, b in zip(snap[1:], now[1:]))
 
     def _run_with_progress(self, steps: int) -> None:
         from rich.progress import (BarColumn, Progress, TaskProgressColumn, TextColumn,
@@ -282,8 +346,9 @@ class Simulation:
             fix.setup(self)
         r_max = float(s.radius.max()) if s.n else 0.0
         self.neighbor.reach = self.pair.reach(r_max) if self.pair is not None else 0.0
-        self.neighbor.build(self.state, self.box)
-        self._compute_forces(update=False)
+        if not self._can_resume():
+            self.neighbor.build(self.state, self.box)
+            self._compute_forces(update=False)
         self._report_setup()
         for name in self.materials.unused():
             self.warn(f"material property '{name}' is defined but no model uses it")
@@ -313,6 +378,9 @@ class Simulation:
         self.step += 1
         self.time += self.dt
         self._check_state()
+        for out in self.outputs.values():
+            if self.step % out.every == 0:
+                out.write(self)
 
     def _check_state(self) -> None:
         s = self.state

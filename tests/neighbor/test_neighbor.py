@@ -232,8 +232,9 @@ def test_history_survives_rebuilds_during_a_run():
     spy = BuildSpy(sim, shuffle=np.random.default_rng(3))
     builds = sim.neighbor.builds
     sim.run(15)
-    assert sim.neighbor.builds == builds + 16    # the set-up build plus one per step
-    assert len(spy.pairs) == 16
+    # one build per step; the set-up resumes from the previous run's list (nothing changed)
+    assert sim.neighbor.builds == builds + 15
+    assert len(spy.pairs) == 15
     for before, after in spy.pairs:
         assert len(before) > 100
         assert after == before
@@ -267,7 +268,7 @@ def test_static_configuration_never_rebuilds():
     sim.run(0)
     builds = sim.neighbor.builds
     sim.run(100)
-    assert sim.neighbor.builds == builds + 1     # only the set-up build of the run
+    assert sim.neighbor.builds == builds         # nothing moved: the run resumes, no rebuild
     assert np.all(sim.extract("f") == 0.0)
 
 
@@ -280,12 +281,11 @@ def test_moving_beyond_half_the_skin_rebuilds_exactly_once():
     spy = BuildSpy(sim)
     builds = sim.neighbor.builds
     sim.run(k_first - 1)                         # 4.95e-4 moved: not yet
-    assert sim.neighbor.builds == builds + 1
+    assert sim.neighbor.builds == builds         # (and the set-up resumes: no build either)
     spy.steps.clear()
-    sim.run(k_first + k_first // 2)              # crosses skin/2 once (measured from this run)
-    assert sim.neighbor.builds == builds + 3     # this run's set-up build + exactly one more
-    # builds at this run's set-up (step k_first − 1) and k_first steps later (the step
-    # counter is bumped after the build)
-    assert spy.steps == [k_first - 1, 2 * k_first - 2]
+    sim.run(k_first + k_first // 2)              # crosses skin/2 twice, counted from step 0
+    assert sim.neighbor.builds == builds + 2
+    # builds in step k_first and k_first steps later (the counter is bumped after the build)
+    assert spy.steps == [k_first - 1, 2 * k_first - 1]
     # the moving particle stayed clear of the others: no contact was ever made
     assert not np.any(sim.neighbor.hist[:, ACTIVE])

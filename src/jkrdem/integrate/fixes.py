@@ -16,6 +16,19 @@ class Fix:
         self.id = id
         self.group = group
 
+    def fingerprint(self) -> list:
+        """The fix's parameters as plain values (what a restart compares), private state and
+        kernels left out."""
+        params = []
+        for key, value in sorted(vars(self).items()):
+            if key.startswith("_"):
+                continue
+            if isinstance(value, np.ndarray):
+                value = value.tolist()
+            params.append([key, value if isinstance(value, (int, float, str, bool, list, tuple))
+                           else repr(value)])
+        return [type(self).__name__, params]
+
     def setup(self, sim) -> None:
         """Called at the start of every run (after the neighbour list is built)."""
 
