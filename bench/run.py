@@ -78,10 +78,17 @@ class Burner:
             p.kill()
 
 
+def warm_up(model: str, data: str) -> None:
+    """Compile and cache every kernel before timing: the first process after a code change
+    would otherwise compile the step-loop kernels inside its timed phase."""
+    run_jkrdem(data, model, 3, 1)
+
+
 def beds(args, results):
     for model in args.models:
         for size in args.sizes:
             data = str(DATA_DIR / SIZES[size])
+            warm_up(model, data)
             for threads in args.threads:
                 rows = []
                 for k in range(args.pairs):
@@ -108,6 +115,7 @@ def beds(args, results):
 
 def pour(args, results):
     data = str(DATA_DIR / "pour-20k.data")
+    warm_up("jkr", data)
     for threads in args.threads:
         rows = []
         for _ in range(args.pairs):
@@ -126,6 +134,7 @@ def scaling(args, results):
     """jkrdem alone, 1 thread: cost per particle-step and peak memory from 10k to 1M."""
     runs = [("10k", None, str(DATA_DIR / SIZES["10k"])), ("100k", None, str(DATA_DIR / SIZES["100k"])),
             ("1M", (10, 10), None)]
+    warm_up("jkr", runs[0][2])
     for label, tile, data in runs:
         r = run_jkrdem(data, "jkr", args.scaling_steps, 1, tile=tile)
         r["size"] = label

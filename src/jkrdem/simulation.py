@@ -260,17 +260,31 @@ class Simulation:
                 out.start_run(self)
             if steps:
                 show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
+                start = time.perf_counter()
                 if show:
                     self._run_with_progress(steps)
                 else:
                     for _ in range(steps):
                         self._advance()
                 self._end_of_run_checks()
+                self._run_summary(steps, time.perf_counter() - start)
             for out in list(self.outputs.values()):
                 out.end_run(self)
             self._remember_resume_point()
         finally:
             numba.set_num_threads(previous)
+
+    def _run_summary(self, steps: int, seconds: float) -> None:
+        """What LAMMPS prints after a run (loop time, neighbour builds), plus the contacts."""
+        n = self.state.n
+        self.log(f"Loop time of {seconds:.4g} s on {numba.get_num_threads()} thread(s) for "
+                 f"{steps} steps with {n} particles ({n * steps / max(seconds, 1e-12):.3g} "
+                 "particle-steps/s)")
+        if n and self.pair is not None:
+            c = self.contact_stats()
+            self.log(f"Contacts: {c['contacts']} (mean coordination {c['coordination']:.3g}, "
+                     f"{c['neck_contacts']} held in the JKR neck); neighbour list builds: "
+                     f"{self.neighbor.builds}")
 
     def add_output(self, output_id: str, output) -> None:
         """A dump or thermo output: ``start_run``/``write``/``end_run``/``close``, ``every``."""

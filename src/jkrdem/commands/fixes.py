@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..contact.model import parse_model
 from ..core.errors import InputError, unknown
-from ..integrate.fixes import Gravity, NVESphere
+from ..integrate.fixes import Gravity, MoveLinear, NVESphere
 from ..walls.primitive import PLANES, PlaneWall
 from .args import choice, expect, integer, number
 
@@ -36,6 +36,19 @@ def fix_property_global(runner, fix_id, group, args):
 def fix_nve_sphere(runner, fix_id, group, args):
     expect(args, 0, "fix ID group nve/sphere")
     runner.sim.add_fix(NVESphere(fix_id, group))
+
+
+def fix_move(runner, fix_id, group, args):
+    usage = "fix ID group move linear vx vy vz (NULL keeps a component free)"
+    expect(args, (1, None), usage)
+    if args[0] != "linear":
+        if args[0] in ("wiggle", "rotate", "variable"):
+            raise InputError(f"fix move style '{args[0]}' is not available yet", token=args[0],
+                             allowed=["linear"], suggestion="")
+        raise unknown("fix move style", args[0], ("linear",))
+    expect(args, 4, usage)
+    v = [None if t == "NULL" else number(t, f"the v{c} of fix move") for t, c in zip(args[1:], "xyz")]
+    runner.sim.add_fix(MoveLinear(fix_id, v, group))
 
 
 def fix_gravity(runner, fix_id, group, args):
@@ -88,6 +101,7 @@ FIX_STYLES = {
     "nve/sphere": fix_nve_sphere,
     "gravity": fix_gravity,
     "wall/gran": fix_wall_gran,
+    "move": fix_move,
 }
 
 

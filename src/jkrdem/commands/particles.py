@@ -16,11 +16,13 @@ SET_KEYWORDS = ("diameter", "density", "x", "y", "z", "vx", "vy", "vz",
 def cmd_create_atoms(runner, args):
     usage = "create_atoms T single x y z [units box]"
     if len(args) >= 2 and args[1] != "single":
-        if args[1] in ("box", "region", "random", "mesh"):
-            raise InputError(f"create_atoms style '{args[1]}' is not available in jkrdem (it "
-                             "needs a lattice); use create_atoms T single x y z",
-                             token=args[1], allowed=["single"], suggestion="")
-        raise unknown("create_atoms style", args[1], ("single",))
+        if args[1] in ("box", "region"):
+            from .lattice import create_on_lattice
+            return create_on_lattice(runner, args)
+        if args[1] in ("random", "mesh"):
+            raise InputError(f"create_atoms style '{args[1]}' is not available yet",
+                             token=args[1], allowed=["single", "box", "region"], suggestion="")
+        raise unknown("create_atoms style", args[1], ("single", "box", "region"))
     if len(args) < 5:
         expect(args, 5, usage)
     sim = runner.sim

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ..core.errors import JkrdemError, SourceLocation, unknown
-from . import fixes, pair, particles, setup
+from . import fixes, lattice, pair, particles, restart, setup
 from .args import split_line
 
 # name -> translator(runner, args). The script layer (variables, include, loops) reuses these.
@@ -30,6 +30,12 @@ COMMANDS = {
     "unfix": fixes.cmd_unfix,
     "pair_style": pair.cmd_pair_style,
     "pair_coeff": pair.cmd_pair_coeff,
+    "lattice": lattice.cmd_lattice,
+    "displace_atoms": lattice.cmd_displace_atoms,
+    "read_data": lattice.cmd_read_data,
+    "write_restart": restart.cmd_write_restart,
+    "read_restart": restart.cmd_read_restart,
+    "reset_timestep": restart.cmd_reset_timestep,
 }
 
 

@@ -157,3 +157,60 @@ def plane_wall_forces(x, v, omega, radius, mass, ptype, axis, position, wall_typ
         torque[i, 0] += res[4]
         torque[i, 1] += res[5]
         torque[i, 2] += res[6]
+
+
+@njit(cache=True)
+def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts, hist,
+                  coef, dt):
+    """Per-contact table for output (force chains): every pair in contact now, with its row i,
+    row j, normal force F_n·n and tangential force F_t on i, overlap δ and contact radius a.
+    Evaluates the same contact law as ``pair_forces`` on a copy of the history (nothing is
+    updated). Returns (i, j, list entry, fn (k,3), ft (k,3), delta, a)."""
+    m = nl_j.shape[0]
+    out_i = np.empty(m, dtype=np.int64)
+    out_j = np.empty(m, dtype=np.int64)
+    out_k = np.empty(m, dtype=np.int64)
+    fn_out = np.empty((m, 3))
+    ft_out = np.empty((m, 3))
+    delta_out = np.empty(m)
+    a_out = np.empty(m)
+    h = np.empty(hist.shape[1])
+    k_out = 0
+    for i in range(x.shape[0]):
+        for k in range(nl_start[i], nl_start[i + 1]):
+            j = nl_j[k]
+            s = nl_image[k]
+            dx0 = x[i, 0] - x[j, 0] + shifts[s, 0]
+            dx1 = x[i, 1] - x[j, 1] + shifts[s, 1]
+            dx2 = x[i, 2] - x[j, 2] + shifts[s, 2]
+            rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+            radsum = radius[i] + radius[j]
+            if rsq >= radsum * radsum and hist[k, ACTIVE] == 0.0:
+                continue
+            h[:] = hist[k]
+            res = _contact(dx0, dx1, dx2, rsq, radius[i], radius[j], mass[i], mass[j],
+                           v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
+                           omega[i, 0], omega[i, 1], omega[i, 2],
+                           omega[j, 0], omega[j, 1], omega[j, 2], h, coef[ptype[i] - 1, ptype[j] - 1],
+                           dt, False)
+            if not res[0]:
+                continue
+            r = math.sqrt(rsq)
+            n0, n1, n2 = dx0 / r, dx1 / r, dx2 / r
+            ftot0, ftot1, ftot2 = res[1], res[2], res[3]
+            fnm = ftot0 * n0 + ftot1 * n1 + ftot2 * n2
+            out_i[k_out] = i
+            out_j[k_out] = j
+            out_k[k_out] = k
+            fn_out[k_out, 0], fn_out[k_out, 1], fn_out[k_out, 2] = fnm * n0, fnm * n1, fnm * n2
+            ft_out[k_out, 0] = ftot0 - fnm * n0
+            ft_out[k_out, 1] = ftot1 - fnm * n1
+            ft_out[k_out, 2] = ftot2 - fnm * n2
+            delta_out[k_out] = radsum - r
+            a = hist[k, RADIUS]
+            if a == 0.0 and radsum > r:
+                a = math.sqrt(radius[i] * radius[j] / radsum * (radsum - r))
+            a_out[k_out] = a
+            k_out += 1
+    return (out_i[:k_out], out_j[:k_out], out_k[:k_out], fn_out[:k_out], ft_out[:k_out],
+            delta_out[:k_out], a_out[:k_out])

@@ -26,6 +26,19 @@ class PairInteraction:
     def reach(self, r_max: float) -> float:
         return max_reach(self.model, self.coef, r_max)
 
+    def contact_table(self, sim) -> dict:
+        """Every contact now (for output): particle ids and positions of both partners (the
+        second one in the image next to the first), normal and tangential force on the first,
+        overlap δ, contact radius a, and whether it is held in the JKR neck (δ < 0)."""
+        s = sim.state
+        nl = sim.neighbor
+        i, j, k, fn, ft, delta, a = self.kernels.pair_contacts(
+            s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j, nl.image, nl.shifts,
+            nl.hist, self.coef, sim.dt)
+        return {"id1": s.id[i], "id2": s.id[j], "x1": s.x[i],
+                "x2": s.x[j] - nl.shifts[nl.image[k]], "fn": fn, "ft": ft, "delta": delta,
+                "contact_radius": a, "neck": delta < 0.0}
+
     def compute(self, sim, update: bool) -> None:
         """Overwrite f and torque with the contact forces and torques."""
         s = sim.state
@@ -38,3 +51,4 @@ class PairInteraction:
                                  nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
                                  self._fbuf, self._tbuf)
         reduce_buffers(self._fbuf, self._tbuf, s.f, s.torque)
+

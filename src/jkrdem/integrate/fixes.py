@@ -70,3 +70,31 @@ class Gravity(Fix):
     def post_force(self, sim, update: bool) -> None:
         s = sim.state
         kernels.add_gravity(s.f, s.mass, s.mask, sim.group_bit(self.group), self.acceleration)
+
+
+class MoveLinear(Fix):
+    """Prescribed motion at constant velocity (``fix ID group move linear vx vy vz``): the
+    group's positions advance by v·Δt whatever the forces, its velocity is held at v and its
+    spin at zero, as LAMMPS ``fix move`` does. ``NULL`` components (None) follow the forces
+    through any integrator of the group instead."""
+
+    def __init__(self, id: str, velocity, group: str = "all"):
+        super().__init__(id, group)
+        self.velocity = tuple(None if c is None else float(c) for c in velocity)
+
+    def initial_integrate(self, sim) -> None:
+        s = sim.state
+        rows = sim.group_rows(self.group)
+        for d, c in enumerate(self.velocity):
+            if c is not None:
+                s.v[rows, d] = c
+                s.x[rows, d] += c * sim.dt
+        s.omega[rows] = 0.0
+
+    def final_integrate(self, sim) -> None:
+        s = sim.state
+        rows = sim.group_rows(self.group)
+        for d, c in enumerate(self.velocity):
+            if c is not None:
+                s.v[rows, d] = c
+        s.omega[rows] = 0.0
