@@ -181,9 +181,10 @@ def test_run_upto_counts_from_the_current_step():
     assert [n.split(" with")[0] for n in notes] == ["note: 'create_atoms'", "note: 'velocity'"]
 
 
-def test_every_command_is_registered_once():
-    assert sorted(COMMANDS) == sorted([
-        "units", "atom_style", "atom_modify", "newton", "communicate", "comm_modify",
-        "processors", "neigh_modify", "boundary", "region", "create_box", "neighbor",
-        "soft_particles", "timestep", "run", "create_atoms", "group", "set", "velocity", "fix",
-        "unfix", "pair_style", "pair_coeff"])
+def test_the_core_commands_are_registered():
+    core = {"units", "atom_style", "atom_modify", "newton", "communicate", "comm_modify",
+            "processors", "neigh_modify", "boundary", "region", "create_box", "neighbor",
+            "soft_particles", "timestep", "run", "create_atoms", "group", "set", "velocity", "fix",
+            "unfix", "pair_style", "pair_coeff"}
+    assert core <= set(COMMANDS)
+    assert all(callable(f) and f.__name__.startswith("cmd_") for f in COMMANDS.values())

@@ -33,7 +33,7 @@ def test_unknown_command_suggests_the_right_one():
 
 def test_unknown_fix_style():
     text = failing(BOX, "fix integr all nve/spher")
-    assert text.startswith("fix: unknown fix style 'nve/spher'; allowed: gravity, nve/sphere,")
+    assert text.startswith("fix: unknown fix style 'nve/spher'; allowed: gravity, move, nve/sphere,")
     assert text.endswith("did you mean nve/sphere?")
 
 
