@@ -1,6 +1,5 @@
 """Bad input through the Python API: one exception family (jkrdem.JkrdemError), a message that
 names the offending token, what is allowed, and a suggestion."""
-import numpy as np
 import pytest
 
 import jkrdem

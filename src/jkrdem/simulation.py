@@ -6,7 +6,6 @@ half-kick → checks. No Python loop over particles or contacts: every stage is 
 """
 from __future__ import annotations
 
-import math
 import sys
 import time
 from typing import Iterable
@@ -14,12 +13,9 @@ from typing import Iterable
 import numba
 import numpy as np
 
-from .contact import coefficients as C
 from .contact.diagnostics import contact_counts
 from .contact.model import ContactModel
 from .contact.pair import PairInteraction
-from .contact.summary import pair_lines, rayleigh_time, wall_lines
-from .contact.table import critical_overlap
 from .core.box import Box
 from .core.errors import InputError, SimulationError, unknown
 from .core.materials import Materials
@@ -29,6 +25,7 @@ from .integrate import kernels
 from .integrate.fixes import Fix
 from .neighbor import NeighborList
 from .parallel import ThreadAdvisor
+from . import report
 from .walls.primitive import PlaneWall
 
 _DEFAULT_SKIN = {"si": 0.001, "cgs": 0.1}        # LAMMPS defaults
@@ -262,29 +259,18 @@ class Simulation:
                 show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
                 start = time.perf_counter()
                 if show:
-                    self._run_with_progress(steps)
+                    report.run_with_progress(self, steps)
                 else:
                     for _ in range(steps):
                         self._advance()
-                self._end_of_run_checks()
-                self._run_summary(steps, time.perf_counter() - start)
+                report.end_of_run_checks(self)
+                report.run_summary(self, steps, time.perf_counter() - start)
             for out in list(self.outputs.values()):
                 out.end_run(self)
             self._remember_resume_point()
         finally:
             numba.set_num_threads(previous)
 
-    def _run_summary(self, steps: int, seconds: float) -> None:
-        """What LAMMPS prints after a run (loop time, neighbour builds), plus the contacts."""
-        n = self.state.n
-        self.log(f"Loop time of {seconds:.4g} s on {numba.get_num_threads()} thread(s) for "
-                 f"{steps} steps with {n} particles ({n * steps / max(seconds, 1e-12):.3g} "
-                 "particle-steps/s)")
-        if n and self.pair is not None:
-            c = self.contact_stats()
-            self.log(f"Contacts: {c['contacts']} (mean coordination {c['coordination']:.3g}, "
-                     f"{c['neck_contacts']} held in the JKR neck); neighbour list builds: "
-                     f"{self.neighbor.builds}")
 
     def add_output(self, output_id: str, output) -> None:
         """A dump or thermo output: ``start_run``/``write``/``end_run``/``close``, ``every``."""
@@ -329,26 +315,6 @@ class Simulation:
             return False
         return all(np.array_equal(a, b) for a, b in zip(snap[1:], now[1:]))
 
-    def _run_with_progress(self, steps: int) -> None:
-        from rich.progress import (BarColumn, Progress, TaskProgressColumn, TextColumn,
-                                   TimeRemainingColumn)
-        columns = (TextColumn("step {task.fields[step]}"), BarColumn(), TaskProgressColumn(),
-                   TextColumn("{task.fields[rate]} steps/s"), TextColumn("t = {task.fields[t]}"),
-                   TimeRemainingColumn())
-        start = time.perf_counter()
-        with Progress(*columns, transient=False) as bar:
-            task = bar.add_task("run", total=steps, step=self.step, rate="-", t=f"{self.time:.4g}")
-            done = 0
-            last = start
-            while done < steps:
-                self._advance()
-                done += 1
-                now = time.perf_counter()
-                if now - last > 0.2 or done == steps:
-                    rate = done / max(now - start, 1e-12)
-                    bar.update(task, completed=done, step=self.step, rate=f"{rate:.0f}",
-                               t=f"{self.time:.4g}")
-                    last = now
 
     def _setup(self) -> None:
         if self.box is None:
@@ -363,7 +329,7 @@ class Simulation:
         if not self._can_resume():
             self.neighbor.build(self.state, self.box)
             self._compute_forces(update=False)
-        self._report_setup()
+        report.report_setup(self)
         for name in self.materials.unused():
             self.warn(f"material property '{name}' is defined but no model uses it")
 
@@ -403,7 +369,7 @@ class Simulation:
         if i < 0:
             return
         pid = int(s.id[i])
-        cause = self._likely_cause()
+        cause = report.likely_cause(self)
         if why == 1:
             msg = (f"step {self.step}: particle {pid} has a non-finite position or velocity "
                    f"(NaN/inf); likely cause: {cause}")
@@ -415,86 +381,19 @@ class Simulation:
                    "inside")
         raise SimulationError(msg, step=self.step, particle_id=pid)
 
-    def _likely_cause(self) -> str:
-        frac = self.dt / self.rayleigh_time() if self.state.n else float("nan")
-        return (f"the time step {self.dt:g} is too large ({100 * frac:.3g}% of the Rayleigh "
-                "time; keep it below 20%) or particles started overlapping")
 
     # -- reports --------------------------------------------------------------------------
-    def rayleigh_time(self) -> float:
-        """Rayleigh time of the smallest particle (spec §9)."""
-        s = self.state
-        i = int(np.argmin(s.radius))
-        t = int(s.type[i]) - 1
-        E = self.materials.per_type("youngsModulus", self.ntypes)[t]
-        nu = self.materials.per_type("poissonsRatio", self.ntypes)[t]
-        return rayleigh_time(float(s.radius[i]), float(s.density[i]), E, nu)
 
-    def _typical_radius(self) -> np.ndarray:
-        s = self.state
-        out = np.zeros(self.ntypes)
-        for t in range(self.ntypes):
-            sel = s.type == t + 1
-            out[t] = s.radius[sel].mean() if sel.any() else 0.0
-        return out
 
-    def _report_setup(self) -> None:
-        if self.state.n == 0 or not self.materials.has("youngsModulus"):
-            return
-        key = (self.pair.model if self.pair else None, self.dt, self.ntypes,
-               tuple((f.id, getattr(f, "model", None)) for f in self.fixes.values()))
-        if key != self._summary_key:
-            self._summary_key = key
-            typical = self._typical_radius()
-            if self.pair is not None:
-                self.log(f"contact model: {self.pair.model.describe()}")
-                for line in pair_lines(self.pair.model, self.pair.coef, typical):
-                    self.log("  " + line)
-            for fix in self.fixes.values():
-                if isinstance(fix, PlaneWall):
-                    for line in wall_lines(fix.id, fix.model, fix.coef, typical, fix.material_type):
-                        self.log("  " + line)
-            self._check_timestep(first=True)
 
-    def _check_timestep(self, first: bool) -> None:
-        t_r = self.rayleigh_time()
-        frac = self.dt / t_r
-        if first:
-            self.log(f"time step {self.dt:g} = {100 * frac:.3g}% of the Rayleigh time {t_r:.6g}")
-        if frac > 1.0:
-            self.warn(f"time step {self.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g}: "
-                      "the run is very likely unstable (keep it below 20%)", once=False)
-        elif frac > 0.2 * (1 + 1e-6) and first:
-            self.warn(f"time step {self.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g} "
-                      "(recommended: below 20%)")
-        v_max = float(kernels.max_speed(self.state.v))
-        if first and v_max > 0.0 and self.pair is not None:
-            self._check_contact_time(v_max)
 
-    def _check_contact_time(self, v_max: float) -> None:
-        s = self.state
-        i = int(np.argmin(s.radius))
-        t = int(s.type[i]) - 1
-        c = self.pair.coef[t, t]
-        R = 0.5 * float(s.radius[i])
-        m = 0.5 * float(s.mass[i])
-        t_hertz = 2.87 * (m * m / (R * c[C.E_STAR] ** 2 * v_max)) ** 0.2
-        self.log(f"Hertz contact time at the current largest speed {v_max:.4g}: {t_hertz:.4g} "
-                 f"(time step = {100 * self.dt / t_hertz:.3g}% of it)")
-        if self.dt > 0.1 * t_hertz:
-            self.warn(f"time step {self.dt:g} exceeds 10% of the Hertz contact time {t_hertz:.4g}")
-        if self.pair.model.normal == "jkr/general":
-            dc = critical_overlap(c, R)
-            if self.dt * v_max > 0.1 * dc:
-                self.warn(f"time step x largest speed = {self.dt * v_max:.3g} exceeds 10% of the "
-                          f"JKR critical overlap {dc:.3g}: the adhesive neck is not resolved")
 
-    def _end_of_run_checks(self) -> None:
-        if self.state.n and self.materials.has("youngsModulus"):
-            if self.dt / self.rayleigh_time() > 1.0:
-                self._check_timestep(first=False)
 
     # -- reading results ------------------------------------------------------------------
+    def rayleigh_time(self) -> float:
+        """Rayleigh time of the smallest particle (spec §9)."""
+        return report.rayleigh_time(self)
+
     def extract(self, name: str) -> np.ndarray:
         """Copy of a per-particle array ordered by particle id (LAMMPS-module convention)."""
         if name not in EXTRACTABLE:

@@ -7,7 +7,6 @@ import pytest
 import jkrdem
 from helpers import (RHO, W, JKRTheory, e_star, impact, make_sim, normal_force_on_1, place_pair,
                      set_gap)
-from jkrdem.contact.history import ACTIVE
 
 ES = e_star()
 R1 = 1e-3

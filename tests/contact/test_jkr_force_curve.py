@@ -12,7 +12,7 @@ import pytest
 import jkrdem
 from helpers import GAMMA, W, JKRTheory, e_star, make_sim, normal_force_on_1, place_pair, set_gap
 from jkrdem.contact import coefficients as C
-from jkrdem.contact.normal import jkr, jkr_general
+from jkrdem.contact.normal import jkr_general
 
 ES = e_star()
 

@@ -1,9 +1,6 @@
-import math
 
-import numpy as np
 import pytest
 
-import jkrdem
 from helpers import W, JKRTheory, e_star, make_sim, normal_force_on_1, place_pair, set_gap
 
 

@@ -16,7 +16,7 @@ from jkrdem.contact.coefficients import MU
 from jkrdem.contact.history import ACTIVE, RADIUS, XI0, XI1, XI2
 
 # --- sub-models (replaced by the composer) ---
-from jkrdem.contact.normal.hertz import contact_radius, force, pulloff_distance, tangential_coefficients, touching  # NORMAL
+from jkrdem.contact.normal.hertz import contact_radius, force, tangential_coefficients, touching  # NORMAL
 from jkrdem.contact.tangential.history import force as tangential_force  # TANGENTIAL
 # --- end of sub-models ---
 

@@ -2,7 +2,6 @@
 per-step checks, as numba kernels over flat arrays. Solid spheres: I = (2/5) m r²."""
 import math
 
-import numpy as np
 from numba import njit, prange
 
 

@@ -1,0 +1,91 @@
+"""``compute ID group reduce mode input1 input2 ...``: a global scalar (one input) or vector
+(several) reducing per-atom attributes (x, vx, fx, radius, mass ...) or per-atom computes
+(``c_ID``, ``c_ID[i]``) over the group."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.errors import InputError, unknown
+from .attributes import ATTRIBUTES, atom_values
+from .base import Compute, check_peratom, column, get_compute, parse_reference
+
+MODES = ("sum", "min", "max", "ave", "sumsq", "avesq", "sumabs", "aveabs")
+
+
+class Reduce(Compute):
+    """Reduction of per-atom quantities over the group. An empty group gives 0 for sums and
+    averages and NaN for min/max (there is no extreme value of nothing)."""
+    style = "reduce"
+
+    def __init__(self, id: str, group: str, mode: str, inputs: list[str]):
+        super().__init__(id, group)
+        if mode not in MODES:
+            raise unknown("compute reduce mode", mode, MODES)
+        if not inputs:
+            raise InputError("compute reduce needs at least one input after the mode "
+                             "(x, vx, fx, radius, mass, c_ID ...)")
+        for word in inputs:
+            ref = parse_reference(word)
+            if ref is None:
+                if word not in ATTRIBUTES:
+                    raise unknown("compute reduce input", word,
+                                  list(ATTRIBUTES) + ["c_ID", "c_ID[i]"])
+            elif ref.kind != "c":
+                raise InputError(f"compute reduce input '{word}': only per-atom attributes and "
+                                 "per-atom computes (c_ID) can be reduced", token=word)
+        self.mode = mode
+        self.inputs = list(inputs)
+        self.scalar = len(inputs) == 1
+        self.vector_size = 0 if self.scalar else len(inputs)
+        self.extensive = mode in ("sum", "sumsq", "sumabs")
+
+    def check(self, sim) -> None:
+        super().check(sim)
+        for word in self.inputs:
+            ref = parse_reference(word)
+            if ref is not None:
+                c = get_compute(sim, ref.name, word)
+                check_peratom(c, ref, word)
+
+    def _values(self, sim, word: str, rows: np.ndarray) -> np.ndarray:
+        ref = parse_reference(word)
+        if ref is None:
+            return atom_values(sim, word, rows).astype(np.float64)
+        c = get_compute(sim, ref.name, word)
+        check_peratom(c, ref, word)
+        return np.asarray(column(c.compute_peratom(sim), ref), dtype=np.float64)[rows]
+
+    def _reduce(self, a: np.ndarray) -> float:
+        m = self.mode
+        if a.size == 0:
+            return float("nan") if m in ("min", "max") else 0.0
+        if m == "sum":
+            return float(a.sum())
+        if m == "min":
+            return float(a.min())
+        if m == "max":
+            return float(a.max())
+        if m == "ave":
+            return float(a.mean())
+        if m == "sumsq":
+            return float(np.dot(a, a))
+        if m == "avesq":
+            return float(np.dot(a, a) / a.size)
+        if m == "sumabs":
+            return float(np.abs(a).sum())
+        return float(np.abs(a).mean())
+
+    def compute_vector(self, sim) -> np.ndarray:
+        if self.scalar:
+            return super().compute_vector(sim)
+        rows = sim.group_rows(self.group)
+        return np.array([self._reduce(self._values(sim, w, rows)) for w in self.inputs])
+
+    def compute_scalar(self, sim) -> float:
+        if not self.scalar:
+            return super().compute_scalar(sim)
+        rows = sim.group_rows(self.group)
+        return self._reduce(self._values(sim, self.inputs[0], rows))
+
+    def describe(self) -> str:
+        return f"{super().describe()} {self.mode} {' '.join(self.inputs)}"

@@ -1,0 +1,136 @@
+"""What a run tells its user: the start-up summary per type pair, time-step checks against the
+Rayleigh and Hertz contact times (spec §9), the progress bar, the end-of-run summary, and the
+likely cause of a blow-up. Functions of a :class:`~jkrdem.Simulation`, kept out of its class
+so the step loop stays readable."""
+from __future__ import annotations
+
+import time
+
+import numba
+import numpy as np
+
+from .contact import coefficients as C
+from .contact.summary import pair_lines, rayleigh_time as _rayleigh_time, wall_lines
+from .contact.table import critical_overlap
+from .integrate import kernels
+from .walls.primitive import PlaneWall
+
+
+def run_summary(sim, steps: int, seconds: float) -> None:
+    """What LAMMPS prints after a run (loop time, neighbour builds), plus the contacts."""
+    n = sim.state.n
+    sim.log(f"Loop time of {seconds:.4g} s on {numba.get_num_threads()} thread(s) for "
+             f"{steps} steps with {n} particles ({n * steps / max(seconds, 1e-12):.3g} "
+             "particle-steps/s)")
+    if n and sim.pair is not None:
+        c = sim.contact_stats()
+        sim.log(f"Contacts: {c['contacts']} (mean coordination {c['coordination']:.3g}, "
+                 f"{c['neck_contacts']} held in the JKR neck); neighbour list builds: "
+                 f"{sim.neighbor.builds}")
+
+
+def run_with_progress(sim, steps: int) -> None:
+    from rich.progress import (BarColumn, Progress, TaskProgressColumn, TextColumn,
+                               TimeRemainingColumn)
+    columns = (TextColumn("step {task.fields[step]}"), BarColumn(), TaskProgressColumn(),
+               TextColumn("{task.fields[rate]} steps/s"), TextColumn("t = {task.fields[t]}"),
+               TimeRemainingColumn())
+    start = time.perf_counter()
+    with Progress(*columns, transient=False) as bar:
+        task = bar.add_task("run", total=steps, step=sim.step, rate="-", t=f"{sim.time:.4g}")
+        done = 0
+        last = start
+        while done < steps:
+            sim._advance()
+            done += 1
+            now = time.perf_counter()
+            if now - last > 0.2 or done == steps:
+                rate = done / max(now - start, 1e-12)
+                bar.update(task, completed=done, step=sim.step, rate=f"{rate:.0f}",
+                           t=f"{sim.time:.4g}")
+                last = now
+
+
+def likely_cause(sim) -> str:
+    frac = sim.dt / rayleigh_time(sim) if sim.state.n else float("nan")
+    return (f"the time step {sim.dt:g} is too large ({100 * frac:.3g}% of the Rayleigh "
+            "time; keep it below 20%) or particles started overlapping")
+
+
+def rayleigh_time(sim) -> float:
+    """Rayleigh time of the smallest particle (spec §9)."""
+    s = sim.state
+    i = int(np.argmin(s.radius))
+    t = int(s.type[i]) - 1
+    E = sim.materials.per_type("youngsModulus", sim.ntypes)[t]
+    nu = sim.materials.per_type("poissonsRatio", sim.ntypes)[t]
+    return _rayleigh_time(float(s.radius[i]), float(s.density[i]), E, nu)
+
+
+def typical_radius(sim) -> np.ndarray:
+    s = sim.state
+    out = np.zeros(sim.ntypes)
+    for t in range(sim.ntypes):
+        sel = s.type == t + 1
+        out[t] = s.radius[sel].mean() if sel.any() else 0.0
+    return out
+
+
+def report_setup(sim) -> None:
+    if sim.state.n == 0 or not sim.materials.has("youngsModulus"):
+        return
+    key = (sim.pair.model if sim.pair else None, sim.dt, sim.ntypes,
+           tuple((f.id, getattr(f, "model", None)) for f in sim.fixes.values()))
+    if key != sim._summary_key:
+        sim._summary_key = key
+        typical = typical_radius(sim, )
+        if sim.pair is not None:
+            sim.log(f"contact model: {sim.pair.model.describe()}")
+            for line in pair_lines(sim.pair.model, sim.pair.coef, typical):
+                sim.log("  " + line)
+        for fix in sim.fixes.values():
+            if isinstance(fix, PlaneWall):
+                for line in wall_lines(fix.id, fix.model, fix.coef, typical, fix.material_type):
+                    sim.log("  " + line)
+        check_timestep(sim, first=True)
+
+
+def check_timestep(sim, first: bool) -> None:
+    t_r = rayleigh_time(sim)
+    frac = sim.dt / t_r
+    if first:
+        sim.log(f"time step {sim.dt:g} = {100 * frac:.3g}% of the Rayleigh time {t_r:.6g}")
+    if frac > 1.0:
+        sim.warn(f"time step {sim.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g}: "
+                  "the run is very likely unstable (keep it below 20%)", once=False)
+    elif frac > 0.2 * (1 + 1e-6) and first:
+        sim.warn(f"time step {sim.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g} "
+                  "(recommended: below 20%)")
+    v_max = float(kernels.max_speed(sim.state.v))
+    if first and v_max > 0.0 and sim.pair is not None:
+        check_contact_time(sim, v_max)
+
+
+def check_contact_time(sim, v_max: float) -> None:
+    s = sim.state
+    i = int(np.argmin(s.radius))
+    t = int(s.type[i]) - 1
+    c = sim.pair.coef[t, t]
+    R = 0.5 * float(s.radius[i])
+    m = 0.5 * float(s.mass[i])
+    t_hertz = 2.87 * (m * m / (R * c[C.E_STAR] ** 2 * v_max)) ** 0.2
+    sim.log(f"Hertz contact time at the current largest speed {v_max:.4g}: {t_hertz:.4g} "
+             f"(time step = {100 * sim.dt / t_hertz:.3g}% of it)")
+    if sim.dt > 0.1 * t_hertz:
+        sim.warn(f"time step {sim.dt:g} exceeds 10% of the Hertz contact time {t_hertz:.4g}")
+    if sim.pair.model.normal == "jkr/general":
+        dc = critical_overlap(c, R)
+        if sim.dt * v_max > 0.1 * dc:
+            sim.warn(f"time step x largest speed = {sim.dt * v_max:.3g} exceeds 10% of the "
+                      f"JKR critical overlap {dc:.3g}: the adhesive neck is not resolved")
+
+
+def end_of_run_checks(sim) -> None:
+    if sim.state.n and sim.materials.has("youngsModulus"):
+        if sim.dt / rayleigh_time(sim) > 1.0:
+            check_timestep(sim, first=False)
