@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ..core.errors import JkrdemError, SourceLocation, unknown
-from . import fixes, lattice, pair, particles, restart, setup
+from . import fixes, lattice, output, pair, particles, restart, setup
 from .args import split_line
 
 # name -> translator(runner, args). The script layer (variables, include, loops) reuses these.
@@ -36,6 +36,15 @@ COMMANDS = {
     "write_restart": restart.cmd_write_restart,
     "read_restart": restart.cmd_read_restart,
     "reset_timestep": restart.cmd_reset_timestep,
+    "thermo": output.cmd_thermo,
+    "thermo_style": output.cmd_thermo_style,
+    "thermo_modify": output.cmd_thermo_modify,
+    "compute": output.cmd_compute,
+    "uncompute": output.cmd_uncompute,
+    "dump": output.cmd_dump,
+    "dump_modify": output.cmd_dump_modify,
+    "undump": output.cmd_undump,
+    "write_dump": output.cmd_write_dump,
 }
 
 

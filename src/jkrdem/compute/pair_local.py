@@ -139,7 +139,8 @@ class PairGranLocal(Compute):
                 parts.append(t["contact_radius"][:, None])
             elif k == "neck":
                 parts.append(t["neck"][:, None])
-        out = np.hstack([np.asarray(p, dtype=np.float64).reshape(m, -1) for p in parts])
+        out = np.hstack([np.asarray(p, dtype=np.float64) for p in parts])   # all (m, k)
+        assert out.shape == (m, self.local_cols)
         return out
 
     def describe(self) -> str:

@@ -159,7 +159,11 @@ class AtomicAppender:
         f, tmp = self._file, self._tmp
         self._file = self._tmp = None
         f.close()
-        _commit(tmp, self.path, self.fsync)
+        try:
+            _commit(tmp, self.path, self.fsync)
+        except BaseException:
+            _discard(tmp)
+            raise
         self._keep = True            # later snapshots go after the published ones
 
     def discard(self) -> None:

@@ -1,4 +1,4 @@
-"""Base class of the outputs the run loop drives (thermo, dumps).
+"""Base classes of the outputs the run loop drives (thermo, dumps).
 
 :meth:`Simulation.run` calls ``start_run(sim)`` on every output after the set-up (forces of the
 first step known), ``write(sim)`` after every step with ``sim.step % every == 0`` and
@@ -6,6 +6,10 @@ first step known), ``write(sim)`` after every step with ``sim.step % every == 0`
 ``check(sim)`` validates references (computes, variables, groups) without writing anything.
 """
 from __future__ import annotations
+
+import os
+
+from ..core.errors import InputError, unknown
 
 # `every` of an output that only writes at the start and end of a run (thermo 0): the step loop
 # computes step % every, so this must be a positive integer that no step reaches
@@ -29,3 +33,102 @@ class Output:
 
     def close(self) -> None:
         pass
+
+
+def _yes_no(value: str, what: str) -> bool:
+    if value not in ("yes", "no"):
+        raise unknown(what, value, ("yes", "no"))
+    return value == "yes"
+
+
+def _positive_int(value: str, what: str, minimum: int = 1) -> int:
+    try:
+        n = int(value)
+    except ValueError:
+        raise InputError(f"bad integer '{value}': expected {what}", token=value) from None
+    if n < minimum:
+        raise InputError(f"{what} must be >= {minimum}, got {n}", token=value)
+    return n
+
+
+class Dump(Output):
+    """A snapshot every ``every`` steps of the particles in ``group`` (or of a compute's rows).
+
+    Schedule (as LAMMPS): a snapshot at the start of a run when the step is a multiple of
+    ``every`` and was not written yet, or, with ``first`` (``dump_modify first yes``), at the start
+    of the first run after the dump was defined; then at every step that is a multiple of
+    ``every``. A ``*`` in the file name makes one file per snapshot (``*`` → the step number,
+    zero-padded to ``pad`` digits). In ``sim.check_mode`` nothing is written.
+    """
+
+    style = ""
+    # dump_modify keywords this dump accepts (each takes one value)
+    MODIFY_KEYS = ("every", "first", "pad", "fsync")
+
+    def __init__(self, id: str, group: str, every: int, filename: str):
+        self.id = id
+        self.group = group
+        self._every = _positive_int(str(every), "the dump interval N")
+        self.filename = os.fspath(filename)
+        if not self.filename:
+            raise InputError("dump needs a file name")
+        self.multifile = "*" in self.filename
+        self.pad = 0
+        self.first = False
+        self.fsync = False
+        self.last_step: int | None = None
+        self._started = False
+
+    @property
+    def every(self) -> int:
+        return self._every
+
+    @every.setter
+    def every(self, n: int) -> None:
+        self._every = _positive_int(str(n), "the dump interval N")
+
+    def path_for(self, step: int) -> str:
+        if not self.multifile:
+            return self.filename
+        return self.filename.replace("*", f"{step:0{self.pad}d}", 1)
+
+    # -- dump_modify -------------------------------------------------------------------
+    def modify(self, key: str, value: str) -> None:
+        if key not in self.MODIFY_KEYS:
+            raise unknown(f"dump_modify keyword for a {self.style} dump", key, self.MODIFY_KEYS)
+        if key == "every":
+            self.every = _positive_int(value, "dump_modify every N")
+        elif key == "first":
+            self.first = _yes_no(value, "dump_modify first")
+        elif key == "pad":
+            self.pad = _positive_int(value, "dump_modify pad N", minimum=0)
+        elif key == "fsync":
+            self.fsync = _yes_no(value, "dump_modify fsync")
+        else:
+            self._modify(key, value)
+
+    def _modify(self, key: str, value: str) -> None:
+        raise unknown("dump_modify keyword", key, self.MODIFY_KEYS)
+
+    # -- run loop ------------------------------------------------------------------------
+    def check(self, sim) -> None:
+        sim.group_bit(self.group)
+
+    def start_run(self, sim) -> None:
+        self.check(sim)
+        due = sim.step % self.every == 0 or (self.first and not self._started)
+        self._started = True
+        if due and self.last_step != sim.step:
+            self.write(sim)
+
+    def write(self, sim) -> None:
+        if sim.check_mode:
+            return
+        self.snapshot(sim)
+        self.last_step = sim.step
+
+    def snapshot(self, sim) -> None:
+        raise NotImplementedError
+
+    def describe(self) -> str:
+        return f"dump {self.id} {self.group} {self.style} {self.every} {self.filename}"

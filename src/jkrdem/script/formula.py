@@ -108,9 +108,9 @@ class Formula:
     def _close(self, opened_at: int):
         kind, value, at = self._take()
         if kind != "op" or value != ")":
-            found = "the end" if kind == "end" else f"'{value}'"
-            self._fail(f"missing ')' for the '(' at character {opened_at + 1} (found {found})",
-                       at)
+            found = "the end of the formula" if kind == "end" else f"'{value}'"
+            raise InputError(f"bad formula '{self.text}': missing ')' for the '(' at character "
+                             f"{opened_at + 1} (found {found})", token=self.text)
 
     def _call(self, name: str, at: int):
         if name not in FUNCTIONS:

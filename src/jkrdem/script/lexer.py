@@ -30,7 +30,9 @@ class LogicalLine:
 
 def logical_lines(text: str) -> list[LogicalLine]:
     """The logical lines of a script, continuations joined (LAMMPS ``Input::file``)."""
-    physical = text.splitlines()
+    physical = text.split("\n")            # as fgets: only newlines end lines (\r is stripped)
+    if physical and physical[-1] == "":
+        physical.pop()
     out: list[LogicalLine] = []
     i = 0
     while i < len(physical):

@@ -1,0 +1,260 @@
+"""The ``jkrdem`` command line.
+
+    jkrdem run in.file [-var NAME VALUE ...] [--threads N] [--quiet] [--debug] [--log FILE|none]
+    jkrdem check in.file [-var NAME VALUE ...]
+    jkrdem -in in.file [...]          (LAMMPS style: the same as run)
+    jkrdem --version
+
+Exit status: 0 done; 2 an error in the script or the command line (one line on stderr, no
+traceback; ``--debug`` adds it), or problems found by ``check``; 1 an internal error; 130
+interrupted. ``quit N`` in a script ends with status N.
+"""
+from __future__ import annotations
+
+import re
+import sys
+import traceback
+from dataclasses import dataclass, field
+
+USAGE = """\
+usage: jkrdem run IN_FILE [-var NAME VALUE ...] [--threads N] [--quiet] [--debug] [--log FILE|none]
+       jkrdem check IN_FILE [-var NAME VALUE ...] [--debug]
+       jkrdem -in IN_FILE [options]     (LAMMPS style, the same as 'run')
+       jkrdem --version"""
+
+HELP = USAGE + """
+
+commands:
+  run      run an input script (LIGGGHTS/LAMMPS syntax); every log line also goes to the log
+           file (default log.jkrdem in the working directory)
+  check    read and validate a script without running it: every problem is printed as
+           'file:line: command: ...', then a summary; exit status 2 if there are any
+
+options:
+  -var NAME V1 [V2 ...]  define NAME as an index variable (-v too); the script's own
+                         definitions of NAME are ignored
+  --threads N            use N threads (default: what the machine has free)
+  --quiet                no screen output, no progress bar (-screen none too)
+  --debug                show the traceback of an error
+  --log FILE|none        the log file (-log too); 'none' writes none
+  -echo none|screen|log|both   echo the commands (default: log)
+  --version              print the version"""
+
+_NUMBER = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
+class UsageError(Exception):
+    """A malformed command line."""
+
+
+@dataclass
+class Options:
+    command: str = "run"                 # run | check | version | help
+    script: str | None = None
+    variables: dict[str, list[str]] = field(default_factory=dict)
+    threads: int | None = None
+    quiet: bool = False
+    debug: bool = False
+    log: str | None = "log.jkrdem"
+    echo: str | None = None
+
+
+def _is_option(word: str) -> bool:
+    return word.startswith("-") and len(word) > 1 and not _NUMBER.match(word)
+
+
+def parse_args(argv: list[str]) -> Options:
+    opts = Options()
+    if not argv:
+        raise UsageError("no command given")
+    i = 0
+    if argv[0] in ("run", "check"):
+        opts.command, i = argv[0], 1
+    elif argv[0] in ("--version", "-version", "-V"):
+        opts.command = "version"
+        return opts
+    elif argv[0] in ("-h", "--help", "-help", "help"):
+        opts.command = "help"
+        return opts
+
+    def value(k: int, what: str) -> str:
+        if k + 1 >= len(argv):
+            raise UsageError(f"{argv[k]} needs {what}")
+        return argv[k + 1]
+
+    while i < len(argv):
+        a = argv[i]
+        if a in ("-var", "-v", "--var"):
+            if i + 2 >= len(argv):
+                raise UsageError(f"{a} needs a name and at least one value: {a} NAME VALUE ...")
+            name, values, j = argv[i + 1], [argv[i + 2]], i + 3
+            while j < len(argv) and not _is_option(argv[j]):
+                values.append(argv[j])
+                j += 1
+            opts.variables[name] = values
+            i = j
+            continue
+        if a in ("-in", "-i", "--in"):
+            _set_script(opts, value(i, "the input script"))
+            i += 2
+        elif a == "--threads" or a.startswith("--threads="):
+            text = a.split("=", 1)[1] if "=" in a else value(i, "a number of threads")
+            try:
+                opts.threads = int(text)
+            except ValueError:
+                raise UsageError(f"--threads needs a positive integer, got '{text}'") from None
+            if opts.threads < 1:
+                raise UsageError(f"--threads needs a positive integer, got '{text}'")
+            i += 1 if "=" in a else 2
+        elif a in ("--quiet", "-q"):
+            opts.quiet = True
+            i += 1
+        elif a in ("-screen", "-sc"):
+            if value(i, "'none'") != "none":
+                raise UsageError(f"{a}: only '{a} none' is supported (screen output goes to the "
+                                 "terminal otherwise)")
+            opts.quiet = True
+            i += 2
+        elif a == "--debug":
+            opts.debug = True
+            i += 1
+        elif a in ("--log", "-log", "-l") or a.startswith("--log="):
+            opts.log = a.split("=", 1)[1] if "=" in a else value(i, "a file name or 'none'")
+            i += 1 if "=" in a else 2
+        elif a in ("-echo", "-e"):
+            style = value(i, "none, screen, log or both")
+            if style not in ("none", "screen", "log", "both"):
+                raise UsageError(f"{a} takes none, screen, log or both, got '{style}'")
+            opts.echo = style
+            i += 2
+        elif a in ("--version", "-version"):
+            opts.command = "version"
+            return opts
+        elif a in ("-h", "--help"):
+            opts.command = "help"
+            return opts
+        elif _is_option(a):
+            raise UsageError(f"unknown option '{a}'")
+        else:
+            _set_script(opts, a)
+            i += 1
+    if opts.script is None:
+        raise UsageError("no input script given")
+    return opts
+
+
+def _set_script(opts: Options, path: str) -> None:
+    if opts.script is not None:
+        raise UsageError(f"more than one input script given: '{opts.script}' and '{path}'")
+    opts.script = path
+
+
+def _one_line(err) -> str:
+    text = " ".join(str(err).split())
+    return text if getattr(err, "location", None) is not None else f"jkrdem: {text}"
+
+
+class _Session:
+    """What a command made, so that an interrupt can say where it stopped."""
+    sim = None
+
+
+def _close(sim) -> None:
+    for output_id in list(getattr(sim, "outputs", {})):
+        try:
+            sim.remove_output(output_id)
+        except Exception:
+            pass
+    stream = sim.log_stream
+    sim.log_stream = None
+    if stream is not None and stream not in (sys.stdout, sys.stderr):
+        stream.close()
+
+
+def _run(opts: Options, session: _Session) -> int:
+    from . import Simulation
+    from .script import ScriptRunner
+    sim = session.sim = Simulation(quiet=opts.quiet)
+    if opts.threads is not None:
+        sim.threads = opts.threads
+    runner = ScriptRunner(sim, opts.variables)
+    if opts.echo is not None:
+        runner.echo_screen = opts.echo in ("screen", "both")
+        runner.echo_log = opts.echo in ("log", "both")
+    if opts.log not in (None, "none"):
+        try:
+            sim.log_stream = open(opts.log, "w", encoding="utf-8")
+        except OSError as exc:
+            from .core.errors import InputError
+            raise InputError(f"cannot open the log file '{opts.log}': {exc.strerror}") from None
+    try:
+        runner.run_file(opts.script)
+    finally:
+        _close(sim)
+    return runner.quit_status or 0
+
+
+def _check(opts: Options, session: _Session) -> int:
+    from . import Simulation
+    from .core.errors import JkrdemError
+    from .script import ScriptRunner
+    sim = session.sim = Simulation(quiet=True)
+    if opts.threads is not None:
+        sim.threads = opts.threads
+    runner = ScriptRunner(sim, opts.variables, check=True)
+    try:
+        runner.run_file(opts.script)
+    except JkrdemError as err:           # the script itself cannot be read
+        runner.errors.append(err)
+    finally:
+        _close(sim)
+    for err in runner.errors:
+        print(_one_line(err))
+    n = len(runner.errors)
+    more = (f" ({runner.cascaded} more that follow from them not shown)"
+            if runner.cascaded else "")
+    print(f"{n} problem{'s' * (n != 1)} found{more}" if n else "no problems found")
+    return 2 if n else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        opts = parse_args(argv)
+    except UsageError as exc:
+        print(f"jkrdem: {exc}\n{USAGE}", file=sys.stderr)
+        return 2
+    if opts.command == "help":
+        print(HELP)
+        return 0
+    if opts.command == "version":
+        from . import __version__
+        print(f"jkrdem {__version__}")
+        return 0
+    session = _Session()
+    try:
+        from .core.errors import JkrdemError
+        try:
+            return _check(opts, session) if opts.command == "check" else _run(opts, session)
+        except JkrdemError as err:
+            if opts.debug:
+                traceback.print_exc()
+            print(_one_line(err), file=sys.stderr)
+            return 2
+    except KeyboardInterrupt:
+        sim = session.sim
+        where = f" at step {sim.step}" if sim is not None else ""
+        print(f"jkrdem: interrupted{where}", file=sys.stderr)
+        return 130
+    except Exception as exc:
+        if opts.debug:
+            traceback.print_exc()
+        else:
+            text = " ".join(f"{type(exc).__name__}: {exc}".split())
+            print(f"jkrdem: internal error: {text} (run with --debug for the traceback)",
+                  file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,436 @@
+"""Runs LIGGGHTS/LAMMPS input scripts: lines, variables, loops, includes; every other command
+goes to the :class:`~jkrdem.commands.CommandRunner` (one translator per command).
+
+Each logical line is handled as LAMMPS does: the ``#`` comment is cut (outside quotes), ``$``
+references are substituted outside quotes, the line is split into words, and the first word
+names the command. ``print``, ``if`` and ``include`` substitute their quoted arguments themselves
+(so ``print "x = $x"`` and ``if "${a} > 1" then ...`` work); the commands of an ``if`` are run
+like lines of the script.
+
+Normal mode stops at the first error (a :class:`~jkrdem.JkrdemError` carrying ``file:line``).
+Check mode (``check=True``, ``jkrdem check``) runs every command in ``sim.check_mode``, keeps each
+error in :attr:`ScriptRunner.errors` and goes on with the next line. Errors that only follow
+from an earlier one (a region whose definition failed, the box that could not be created, a
+material property whose ``fix property/global`` failed, a variable whose definition failed) are
+counted in :attr:`ScriptRunner.cascaded` and not reported again.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..core.errors import InputError, JkrdemError, SourceLocation, unknown
+from .lexer import LogicalLine, first_word, logical_lines, split_words, strip_comment
+from .variables import Variables
+
+_MAX_NESTING = 16
+_CHECK_LOOP_LIMIT = 1000     # check mode: times one jump is followed before it is ignored
+ECHO_STYLES = ("none", "screen", "log", "both")
+
+
+class Quit(Exception):
+    """The ``quit`` command: stop the script with an exit status."""
+
+    def __init__(self, status: int = 0):
+        super().__init__(status)
+        self.status = status
+
+
+@dataclass
+class _Frame:
+    name: str                        # the file name as shown in messages
+    lines: list[LogicalLine]
+    pos: int = 0
+    jumps: dict = field(default_factory=dict)   # check mode: how often each jump was followed
+
+
+class ScriptRunner:
+    """Runs input scripts on ``sim``.
+
+    ``variables`` are the command-line ``-var NAME v1 v2 ...`` (index variables the script's
+    own definitions do not override). ``check=True``: the ``jkrdem check`` mode described above.
+    """
+
+    def __init__(self, sim, variables: dict[str, list[str]] | None = None, *,
+                 check: bool = False):
+        from ..commands import CommandRunner
+        self.sim = sim
+        self.variables = Variables(sim, variables)
+        sim.variables = self.variables
+        if sim._front_end is None:
+            sim._front_end = CommandRunner(sim)
+        self.commands = sim._front_end
+        self.check = check
+        if check:
+            sim.check_mode = True
+        self.errors: list[JkrdemError] = []
+        self.cascaded = 0
+        self.quit_status: int | None = None
+        self.echo_screen = False
+        self.echo_log = True
+        self._frames: list[_Frame] = []
+        self._jump_skip = False
+        self._failed: set[str] = set()
+
+    # -- entry points ---------------------------------------------------------------------
+    def run_file(self, path: str | os.PathLike) -> None:
+        path = str(path)
+        self._run(path, _read(path))
+
+    def run_text(self, text: str, filename: str = "<string>") -> None:
+        self._run(filename, text)
+
+    def _run(self, name: str, text: str) -> None:
+        self._frames = [_Frame(name, logical_lines(text))]
+        try:
+            self._drive(0)
+        except Quit as q:
+            self.quit_status = q.status
+        finally:
+            self._frames = []
+
+    def _drive(self, base: int) -> None:
+        """Run lines until the frame stack is back to ``base`` frames."""
+        while len(self._frames) > base:
+            frame = self._frames[-1]
+            if frame.pos >= len(frame.lines):
+                self._frames.pop()
+                continue
+            line = frame.lines[frame.pos]
+            frame.pos += 1
+            self.line(line.text, SourceLocation(frame.name, line.line))
+
+    # -- one line -------------------------------------------------------------------------
+    def line(self, text: str, location: SourceLocation | None = None) -> None:
+        """Run one logical line (as read from a script or given to ``if``)."""
+        if not text.strip():
+            return
+        self._echo(text)
+        name = first_word(text)
+        words: list[str] = []
+        try:
+            text = strip_comment(text)
+            text = self.variables.substitute(text)
+            words = split_words(text)
+            if not words:
+                return
+            name = words[0]
+            handler = SCRIPT_COMMANDS.get(name)
+            if handler is not None:
+                handler(self, words[1:], location)
+            elif name in self.commands_table():
+                self.commands.execute(text, location)
+            else:
+                err = unknown("command", name, set(self.commands_table()) | set(SCRIPT_COMMANDS))
+                err.command = ""          # the message names it already
+                raise err
+        except JkrdemError as err:
+            err.located(location, command=name)
+            if not self.check:
+                raise
+            self._collect(err, name, words)
+        finally:
+            for note in self.variables.notes:
+                self.sim.log(note)
+            self.variables.notes.clear()
+
+    @staticmethod
+    def commands_table():
+        from ..commands import COMMANDS
+        return COMMANDS
+
+    def _echo(self, text: str) -> None:
+        stream = self.sim.log_stream
+        if self.echo_log and stream is not None:
+            stream.write(text + "\n")
+        if self.echo_screen and not self.sim.quiet:
+            print(text, flush=True)
+
+    # -- check mode -----------------------------------------------------------------------
+    def _collect(self, err: JkrdemError, name: str | None, words: list[str]) -> None:
+        if self._is_cascade(err, name):
+            self.cascaded += 1
+        elif err not in self.errors:
+            self.errors.append(err)
+        # what this command would have defined is missing now: later errors about it follow
+        args = words[1:]
+        if name in ("region", "fix", "compute", "group", "variable", "dump") and args:
+            self._failed.add(args[0])
+        if name == "fix" and len(args) > 3 and args[2] == "property/global":
+            self._failed.add(args[3])
+            try:
+                from ..core.materials import canonical_name
+                self._failed.add(canonical_name(args[3]))
+            except JkrdemError:
+                pass
+        if name in ("create_box", "pair_style", "read_data", "read_restart"):
+            self._failed.add(name)
+        if name == "create_atoms":
+            self._failed.add("create_atoms")
+
+    def _is_cascade(self, err: JkrdemError, name: str | None) -> bool:
+        if err.token is not None and err.token in self._failed:
+            return True
+        box_gone = {"create_box", "read_data", "read_restart"} & self._failed
+        if box_gone and self.sim.box is None and "box" in err.message:
+            return True
+        if name == "pair_coeff" and "pair_style" in self._failed:
+            return True
+        if "create_atoms" in self._failed and err.message.startswith("no particle has id"):
+            return True
+        return False
+
+    # -- helpers for the script commands ---------------------------------------------------
+    def resolve_path(self, name: str) -> str:
+        """A file named in the script: relative to the working directory (as LAMMPS), else
+        relative to the directory of the current script file."""
+        if os.path.exists(name) or os.path.isabs(name):
+            return name
+        if self._frames:
+            here = os.path.dirname(self._frames[-1].name)
+            if here:
+                candidate = os.path.join(here, name)
+                if os.path.exists(candidate):
+                    return candidate
+        return name
+
+    def include(self, path: str) -> None:
+        if len(self._frames) >= _MAX_NESTING:
+            raise InputError(f"include nested more than {_MAX_NESTING} levels deep", token=path)
+        found = self.resolve_path(path)
+        lines = logical_lines(_read(found, "the included file"))
+        self._frames.append(_Frame(found, lines))
+        self._drive(len(self._frames) - 1)
+
+    def jump(self, target: str, label: str | None, location) -> None:
+        frame = self._frames[-1] if self._frames else None
+        if frame is None:
+            raise InputError("jump outside a script file", token="jump")
+        if target == "SELF":
+            name, lines = frame.name, frame.lines
+        else:
+            name = self.resolve_path(target)
+            lines = logical_lines(_read(name, "the file to jump to"))
+        pos = 0
+        if label is not None:
+            pos = _find_label(lines, label)
+            if pos is None:
+                where = "this file" if target == "SELF" else f"'{name}'"
+                raise InputError(f"label '{label}' not found in {where}", token=label)
+        if self.check:
+            key = (location.line if location else 0, target, label)
+            frame.jumps[key] = frame.jumps.get(key, 0) + 1
+            if frame.jumps[key] > _CHECK_LOOP_LIMIT:
+                if frame.jumps[key] == _CHECK_LOOP_LIMIT + 1:
+                    self.sim.log(f"note: check: the jump at {location} was followed "
+                                 f"{_CHECK_LOOP_LIMIT} times; not following it further")
+                return
+        frame.name, frame.lines, frame.pos = name, lines, pos
+
+
+def _find_label(lines: list[LogicalLine], label: str) -> int | None:
+    """Index of the line after ``label <label>`` (first occurrence), as LAMMPS scans for it:
+    without substitution, only the ``label`` commands count."""
+    for k, line in enumerate(lines):
+        try:
+            words = split_words(strip_comment(line.text))
+        except JkrdemError:
+            continue
+        if len(words) == 2 and words[0] == "label" and words[1] == label:
+            return k + 1
+    return None
+
+
+def _read(path: str, what: str = "input script") -> str:
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            return f.read()
+    except OSError as exc:
+        raise InputError(f"cannot open {what} '{path}': {exc.strerror or exc}", token=path) \
+            from None
+
+
+# -- the commands of the script layer --------------------------------------------------------
+def _cmd_variable(runner: ScriptRunner, args, location):
+    runner.variables.define(args)
+
+
+def _cmd_next(runner: ScriptRunner, args, location):
+    if runner.variables.next(args):
+        runner._jump_skip = True
+
+
+def _cmd_jump(runner: ScriptRunner, args, location):
+    if not 1 <= len(args) <= 2:
+        raise InputError(f"expected 1 or 2 arguments (jump SELF|file [label]), got {len(args)}",
+                         token=args[-1] if args else "jump")
+    if runner._jump_skip:             # the index variable of the loop ran out: leave the loop
+        runner._jump_skip = False
+        return
+    target = runner.variables.substitute(args[0]) if args[0] != "SELF" else "SELF"
+    runner.jump(target, args[1] if len(args) == 2 else None, location)
+
+
+def _cmd_label(runner: ScriptRunner, args, location):
+    if len(args) != 1:
+        raise InputError(f"expected 1 argument (label ID), got {len(args)}",
+                         token=args[-1] if args else "label")
+
+
+def _cmd_include(runner: ScriptRunner, args, location):
+    if len(args) != 1:
+        raise InputError(f"expected 1 argument (include file), got {len(args)}",
+                         token=args[-1] if args else "include")
+    runner.include(runner.variables.substitute(args[0]))
+
+
+def _cmd_print(runner: ScriptRunner, args, location):
+    if not args:
+        raise InputError('print needs the text: print "text" [screen yes|no] [file F] '
+                         "[append F]", token="print")
+    text = runner.variables.substitute(args[0])
+    screen, path, mode = True, None, "w"
+    i = 1
+    while i < len(args):
+        key = args[i]
+        if key not in ("screen", "file", "append", "universe"):
+            raise unknown("print keyword", key, ("append", "file", "screen", "universe"))
+        if i + 1 >= len(args):
+            raise InputError(f"print keyword '{key}' needs a value", token=key)
+        value = args[i + 1]
+        if key in ("screen", "universe"):
+            if value not in ("yes", "no"):
+                raise unknown(f"print {key} setting", value, ("yes", "no"))
+            if key == "screen":
+                screen = value == "yes"
+        else:
+            path, mode = value, "w" if key == "file" else "a"
+        i += 2
+    if screen:
+        runner.sim.log(text)
+    if path is not None and not runner.check:
+        try:
+            with open(path, mode, encoding="utf-8") as f:
+                f.write(text + "\n")
+        except OSError as exc:
+            raise InputError(f"cannot write the print file '{path}': {exc.strerror}",
+                             token=path) from None
+
+
+def _cmd_if(runner: ScriptRunner, args, location):
+    usage = 'if "condition" then "command" ... [elif "condition" "command" ...] [else "command" ...]'
+    if len(args) >= 2 and args[1] != "then":
+        raise InputError(f"expected 'then' after the condition, got '{args[1]}' ({usage})",
+                         token=args[1], suggestion="then" if args[1].lower() == "then" else None)
+    if len(args) < 3:
+        raise InputError(f"expected at least 3 arguments ({usage}), got {len(args)}",
+                         token=args[-1] if args else "if")
+    branches: list[tuple[str | None, list[str]]] = []
+    cond: str | None = args[0]
+    commands: list[str] = []
+    i = 2
+    while i < len(args):
+        word = args[i]
+        if word in ("elif", "else"):
+            branches.append((cond, commands))
+            if word == "elif":
+                if i + 1 >= len(args):
+                    raise InputError(f"'elif' needs a condition ({usage})", token="elif")
+                cond, i = args[i + 1], i + 2
+            else:
+                cond, i = None, i + 1
+            commands = []
+            continue
+        if not word.strip():
+            raise InputError("a command of 'if' is empty", token=word)
+        commands.append(word)
+        i += 1
+    branches.append((cond, commands))
+    for k, (cond, commands) in enumerate(branches):
+        if not commands:
+            part = "then" if k == 0 else ("else" if cond is None else "elif")
+            raise InputError(f"'{part}' has no command to run ({usage})", token=part)
+        if cond is None and k != len(branches) - 1:
+            raise InputError(f"'else' must be the last part of 'if' ({usage})", token="else")
+    for cond, commands in branches:
+        if cond is None or runner.variables.evaluate_boolean(
+                runner.variables.substitute(cond)) != 0.0:
+            for command in commands:
+                runner.line(command, location)
+            return
+
+
+def _cmd_log(runner: ScriptRunner, args, location):
+    if not 1 <= len(args) <= 2:
+        raise InputError(f"expected 1 or 2 arguments (log file [append]), got {len(args)}",
+                         token=args[-1] if args else "log")
+    append = len(args) == 2
+    if append and args[1] != "append":
+        raise unknown("log keyword", args[1], ("append",))
+    if runner.check:
+        return
+    sim = runner.sim
+    old = sim.log_stream
+    new = None
+    if args[0] != "none":
+        try:
+            new = open(args[0], "a" if append else "w", encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"cannot open the log file '{args[0]}': {exc.strerror}",
+                             token=args[0]) from None
+    if old is not None and old not in (sys.stdout, sys.stderr):
+        old.close()
+    sim.log_stream = new
+
+
+def _cmd_echo(runner: ScriptRunner, args, location):
+    if len(args) != 1:
+        raise InputError(f"expected 1 argument (echo none|screen|log|both), got {len(args)}",
+                         token=args[-1] if args else "echo")
+    if args[0] not in ECHO_STYLES:
+        raise unknown("echo style", args[0], ECHO_STYLES)
+    runner.echo_screen = args[0] in ("screen", "both")
+    runner.echo_log = args[0] in ("log", "both")
+
+
+def _cmd_clear(runner: ScriptRunner, args, location):
+    raise InputError("'clear' is not supported: jkrdem runs one simulation per script (start "
+                     "another 'jkrdem run' for the next one)", token="clear")
+
+
+def _cmd_shell(runner: ScriptRunner, args, location):
+    raise InputError("'shell' is not supported: jkrdem scripts do not run system commands "
+                     "(output directories are created by the commands that write into them)",
+                     token="shell")
+
+
+def _cmd_quit(runner: ScriptRunner, args, location):
+    if len(args) > 1:
+        raise InputError(f"expected 0 or 1 argument (quit [status]), got {len(args)}",
+                         token=args[-1])
+    status = 0
+    if args:
+        try:
+            status = int(args[0])
+        except ValueError:
+            raise InputError(f"bad exit status '{args[0]}': expected an integer",
+                             token=args[0]) from None
+    raise Quit(status)
+
+
+SCRIPT_COMMANDS = {
+    "variable": _cmd_variable,
+    "next": _cmd_next,
+    "jump": _cmd_jump,
+    "label": _cmd_label,
+    "include": _cmd_include,
+    "print": _cmd_print,
+    "if": _cmd_if,
+    "log": _cmd_log,
+    "echo": _cmd_echo,
+    "clear": _cmd_clear,
+    "shell": _cmd_shell,
+    "quit": _cmd_quit,
+}
