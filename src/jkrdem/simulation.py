@@ -252,25 +252,27 @@ class Simulation:
         try:
             self._setup()
             if self.check_mode:
+                for out in list(self.outputs.values()):
+                    out.check(self)      # unknown c_ID / v_name in thermo or dumps, no writing
                 return
             for out in list(self.outputs.values()):
                 out.start_run(self)
+            start = time.perf_counter()
             if steps:
                 show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
-                start = time.perf_counter()
                 if show:
                     report.run_with_progress(self, steps)
                 else:
                     for _ in range(steps):
                         self._advance()
                 report.end_of_run_checks(self)
-                report.run_summary(self, steps, time.perf_counter() - start)
             for out in list(self.outputs.values()):
                 out.end_run(self)
+            if steps:
+                report.run_summary(self, steps, time.perf_counter() - start)
             self._remember_resume_point()
         finally:
             numba.set_num_threads(previous)
-
 
     def add_output(self, output_id: str, output) -> None:
         """A dump or thermo output: ``start_run``/``write``/``end_run``/``close``, ``every``."""

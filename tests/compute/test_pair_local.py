@@ -46,7 +46,7 @@ def vtp_cells(path):
 
 def pair_sim(tmp_path):
     sim = make_sim("model jkr/general tangential history", e=1.0)
-    place_pair(sim, R, R, gap=-1e-6)
+    place_pair(sim, R, R, gap=-1e-5)          # well past the zero-force overlap: repulsive
     sim.command("compute cc all pair/gran/local pos id force force_normal force_tangential "
                 "delta contactArea contactRadius neck")
     sim.command(f"dump loc all local 1 {tmp_path}/contacts.txt " +
@@ -77,7 +77,7 @@ def test_normal_force_equals_particle_force_and_neck_flag(tmp_path):
     np.testing.assert_allclose(force, f_pressed, rtol=1e-12, atol=1e-12 * th.Fc)
     assert np.all(np.abs(ft) <= 1e-12 * th.Fc)
     assert fn[0] < 0                                        # repulsive: pushes 1 towards -x
-    assert row[18] == pytest.approx(1e-6, rel=1e-9)         # delta
+    assert row[18] == pytest.approx(1e-5, rel=1e-9)         # delta
     a = row[20]
     assert row[19] == pytest.approx(np.pi * a * a, rel=1e-12) and a > 0
     assert rows[0][21] == "0"                                # not in the neck

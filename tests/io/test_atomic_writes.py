@@ -17,6 +17,8 @@ def test_atomic_write_replaces_in_one_step_and_creates_directories(tmp_path, mon
     real = os.replace
 
     def spy(src, dst):
+        if not Path(dst).resolve().is_relative_to(tmp_path.resolve()):
+            return real(src, dst)
         # at the moment of the rename the temp file is complete and the final name is absent
         seen.append((Path(src).read_text(), Path(dst).exists(), Path(src).parent))
         real(src, dst)
@@ -78,6 +80,8 @@ def test_every_output_file_goes_through_os_replace(tmp_path, monkeypatch):
 
     def spy(src, dst):
         src, dst = Path(src), Path(dst)
+        if not dst.resolve().is_relative_to(tmp_path.resolve()):
+            return real(src, dst)              # numba's kernel cache, say
         assert src.parent.resolve() == dst.parent.resolve()
         assert src.name.startswith("." + dst.name + ".")
         assert src.stat().st_size > 0

@@ -133,7 +133,7 @@ def test_dump_modify_sort_first_every_pad_format_time_units(tmp_path, monkeypatc
     sim.run(3)                                        # the dump comes at step 3
     sim.command("dump d all custom 10 out/d_*.txt id x radius")
     sim.command("dump_modify d first yes pad 5 format float %.3e time yes units yes every 4")
-    sim.run(6)                                        # first: 3; every 4: 4, 8
+    sim.run(5)                                        # first: 3; every 4: 4, 8
     names = sorted(p.name for p in Path("out").iterdir())
     assert names == ["d_00003.txt", "d_00004.txt", "d_00008.txt"]
     (snap,) = parse_dump(Path("out/d_00008.txt").read_text())

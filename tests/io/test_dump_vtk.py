@@ -164,7 +164,9 @@ def test_partial_vectors_stay_scalars_and_empty_group(tmp_path):
     np.testing.assert_array_equal(mesh.point_data["diameter"], 2 * sim.extract("radius"))
     d = read_vtp(tmp_path / "e_0.vtp")
     assert d["npts"] == 0 and d["point"]["v"].shape == (0, 3)
-    assert meshio.read(tmp_path / "f_0.vtu").points.shape[0] == 0
+    # meshio cannot read an empty grid back (its reader indexes the first offset): check the XML
+    piece = ET.parse(tmp_path / "f_0.vtu").getroot().find("UnstructuredGrid/Piece")
+    assert piece.get("NumberOfPoints") == "0" and piece.get("NumberOfCells") == "0"
 
 
 def test_series_name_and_errors(tmp_path):
@@ -186,3 +188,13 @@ def test_series_name_and_errors(tmp_path):
     sim.command("dump_modify v pvd no every 1")
     sim.run(1)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d0.vtu", "d1.vtu"]
+
+
+def test_two_dumps_with_the_same_series_name_get_two_series(tmp_path):
+    sim = sim_with_particles(2)
+    sim.command(f"dump a all custom/vtk 1 {tmp_path}/d_*.vtu id x y z")
+    sim.command(f"dump b all custom/vtk 1 {tmp_path}/d_*.vtp id x y z")
+    sim.run(1)
+    assert [f for _, f in read_pvd(tmp_path / "d.pvd")] == ["d_0.vtu", "d_1.vtu"]
+    assert [f for _, f in read_pvd(tmp_path / "d_b.pvd")] == ["d_0.vtp", "d_1.vtp"]
+    assert any("writes the series" in m for m in sim.messages)

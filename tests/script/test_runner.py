@@ -1,7 +1,6 @@
 """The script runner: loops, if, include, print, log, check mode, and where errors point."""
 import textwrap
 
-import numpy as np
 import pytest
 
 from jkrdem import InputError, Simulation
@@ -217,7 +216,7 @@ def test_check_mode_collects_independent_errors_and_goes_on():
 
 
 def test_check_mode_does_not_repeat_errors_that_follow_from_one():
-    sim, runner = run("""\
+    _, runner = run("""\
         region reg block 0 1 0 1 0 one units box
         create_box 1 reg
         create_atoms 1 single 0.5 0.5 0.5 units box

@@ -10,7 +10,7 @@ from __future__ import annotations
 from ..compute import create_compute, remove_compute
 from ..compute.base import parse_reference
 from ..core.errors import InputError, unknown
-from ..io.dump_text import CustomDump, LocalDump, TextDump
+from ..io.dump_text import CustomDump, LocalDump
 from ..io.thermo import (STYLES, THERMO_ID, Thermo, check_keyword, ensure_thermo,
                          thermo_keywords)
 from ..io.vtk import ContactVTKDump, ParticleVTKDump
@@ -250,4 +250,4 @@ COMMANDS = {
     "write_dump": cmd_write_dump,
 }
 
-__all__ = ["COMMANDS", "DUMP_STYLES", "TextDump"]
+__all__ = ["COMMANDS", "DUMP_STYLES", "make_dump", "modify_dump"]

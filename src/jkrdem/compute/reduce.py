@@ -30,9 +30,10 @@ class Reduce(Compute):
                 if word not in ATTRIBUTES:
                     raise unknown("compute reduce input", word,
                                   list(ATTRIBUTES) + ["c_ID", "c_ID[i]"])
-            elif ref.kind != "c":
-                raise InputError(f"compute reduce input '{word}': only per-atom attributes and "
-                                 "per-atom computes (c_ID) can be reduced", token=word)
+            elif ref.kind not in ("c", "v"):
+                raise InputError(f"compute reduce input '{word}': only per-atom attributes, "
+                                 "per-atom computes (c_ID) and atom-style variables (v_name) can "
+                                 "be reduced", token=word)
         self.mode = mode
         self.inputs = list(inputs)
         self.scalar = len(inputs) == 1
@@ -43,14 +44,18 @@ class Reduce(Compute):
         super().check(sim)
         for word in self.inputs:
             ref = parse_reference(word)
-            if ref is not None:
+            if ref is not None and ref.kind == "c":
                 c = get_compute(sim, ref.name, word)
                 check_peratom(c, ref, word)
+            elif ref is not None:
+                _atom_variable(sim, ref.name, word)
 
     def _values(self, sim, word: str, rows: np.ndarray) -> np.ndarray:
         ref = parse_reference(word)
         if ref is None:
             return atom_values(sim, word, rows).astype(np.float64)
+        if ref.kind == "v":
+            return np.asarray(_atom_variable(sim, ref.name, word), dtype=np.float64)[rows]
         c = get_compute(sim, ref.name, word)
         check_peratom(c, ref, word)
         return np.asarray(column(c.compute_peratom(sim), ref), dtype=np.float64)[rows]
@@ -89,3 +94,12 @@ class Reduce(Compute):
 
     def describe(self) -> str:
         return f"{super().describe()} {self.mode} {' '.join(self.inputs)}"
+
+
+def _atom_variable(sim, name: str, word: str):
+    """Per-row values of an atom-style variable of the script layer."""
+    variables = sim.variables
+    if variables is None or getattr(variables, "style", lambda n: None)(name) != "atom":
+        raise InputError(f"compute reduce input '{word}': no atom-style variable '{name}'",
+                         token=word)
+    return variables.evaluate_atom(name)

@@ -17,9 +17,10 @@ Snapshot format (``custom``)::
 
 ``local`` writes ``NUMBER OF ENTRIES`` and ``ENTRIES c_1[1] ...`` instead. Box flags are the
 boundary styles doubled (p → pp, f → ff, s → ss, m → mm). Columns are written as given,
-duplicates included (LIGGGHTS tutorials write ``id type type x y z``). Floats default to
-``%.17g`` (the value read back is the double written), integers to ``%d``; rows are sorted by
-particle id unless ``dump_modify sort off``.
+duplicates included (LIGGGHTS tutorials write ``id type type x y z``). Floats default to the
+shortest text that reads back as the same double (``0.005``, ``1e-05``: exact, unlike LAMMPS'
+``%g``), integers to ``%d``; ``dump_modify format`` sets C formats. Rows are sorted by particle
+id unless ``dump_modify sort off`` (LAMMPS writes them unsorted by default).
 
 Files: a ``*`` in the name gives one file per snapshot, each written atomically. Without ``*``
 all snapshots go to one file, published atomically at the end of every run (and when the dump
@@ -41,7 +42,7 @@ from ..core.errors import InputError, unknown
 from .atomic import AtomicAppender, atomic_write
 from .outputs import Dump, _yes_no
 
-DEFAULT_FLOAT = "%.17g"
+DEFAULT_FLOAT = "%r"        # Python repr: the shortest text that reads back as the same double
 DEFAULT_INT = "%d"
 _FORMAT_KINDS = ("line", "int", "float", "none", "M (a column number)")
 
@@ -222,7 +223,7 @@ class TextDump(Dump):
         if self.units_item:
             text += f"ITEM: UNITS\n{sim.units.name}\n"
         if self.time_item:
-            text += f"ITEM: TIME\n{sim.time:.17g}\n"
+            text += f"ITEM: TIME\n{float(sim.time)!r}\n"
         return text + f"ITEM: TIMESTEP\n{sim.step}\n"
 
     def snapshot(self, sim) -> None:

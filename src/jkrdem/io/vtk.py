@@ -88,7 +88,7 @@ class Series:
                  f'<VTKFile type="Collection" version="0.1" byte_order="{_BYTE_ORDER}">',
                  "  <Collection>"]
         for time, step, rel in self.entries:
-            lines.append(f'    <DataSet timestep="{time:.17g}" group="" part="0" '
+            lines.append(f'    <DataSet timestep="{time!r}" group="" part="0" '
                          f'file={quoteattr(Path(rel).as_posix())}/>')
         lines += ["  </Collection>", "</VTKFile>", ""]
         return "\n".join(lines)
@@ -223,6 +223,26 @@ class VTKDump(Dump):
         else:
             super()._modify(key, value)
 
+    def check(self, sim) -> None:
+        super().check(sim)
+        self._unique_series(sim)
+
+    def _unique_series(self, sim) -> None:
+        """Two VTK dumps whose names give the same .pvd (post/d_*.vtu and post/d_*.vtp): the
+        later one (in definition order) writes ``<name>_<dump ID>.pvd`` instead, said once."""
+        if not self.write_series:
+            return
+        for other in sim.outputs.values():
+            if other is self:
+                return
+            if (isinstance(other, VTKDump) and other.write_series
+                    and other.series.path == self.series.path):
+                old = self.series.path
+                self.series.path = old.with_name(f"{old.stem}_{self.id}.pvd")
+                sim.warn(f"dump {self.id}: dump {other.id} writes the series {old} already; "
+                         f"dump {self.id} writes {self.series.path}")
+                return
+
     def publish_snapshot(self, sim, path: str) -> None:
         if self.write_series:
             self.series.fsync = self.fsync
@@ -299,7 +319,9 @@ class ParticleVTKDump(VTKDump):
 
 
 class ContactVTKDump(VTKDump):
-    """``dump ID group local/gran/vtk N file*.vtp computeID`` (LIGGGHTS): contacts as lines."""
+    """``dump ID group local/gran/vtk N file*.vtp computeID`` (LIGGGHTS): contacts as lines.
+    Which contacts: those of the compute (its group); the dump's group is not used, as for
+    LAMMPS' local dumps."""
 
     style = "local/gran/vtk"
 

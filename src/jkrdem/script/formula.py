@@ -106,7 +106,7 @@ class Formula:
         self._fail(f"expected a number, a name or '(' but found {found}", at)
 
     def _close(self, opened_at: int):
-        kind, value, at = self._take()
+        kind, value, _ = self._take()
         if kind != "op" or value != ")":
             found = "the end of the formula" if kind == "end" else f"'{value}'"
             raise InputError(f"bad formula '{self.text}': missing ')' for the '(' at character "

@@ -19,7 +19,6 @@ from __future__ import annotations
 import os
 import sys
 from dataclasses import dataclass, field
-from pathlib import Path
 
 from ..core.errors import InputError, JkrdemError, SourceLocation, unknown
 from .lexer import LogicalLine, first_word, logical_lines, split_words, strip_comment
@@ -62,6 +61,10 @@ class ScriptRunner:
         if sim._front_end is None:
             sim._front_end = CommandRunner(sim)
         self.commands = sim._front_end
+        # scripts print thermo at the start and end of every run even without a thermo
+        # command, as LAMMPS does (the Python API stays quiet unless asked)
+        from ..io.thermo import ensure_thermo
+        ensure_thermo(sim)
         self.check = check
         if check:
             sim.check_mode = True
