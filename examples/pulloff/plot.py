@@ -29,7 +29,7 @@ def thermo_rows(path):
 
 def theory():
     a0 = (9 * math.pi * W * R ** 2 / (2 * ES)) ** (1 / 3)
-    a = np.linspace(6 ** (-2 / 3), 1.6, 400) * a0
+    a = np.linspace(6 ** (-2 / 3), 1.25, 400) * a0       # the range the script sweeps
     delta = a ** 2 / R - np.sqrt(2 * math.pi * W * a / ES)
     force = 4 * ES * a ** 3 / (3 * R) - np.sqrt(8 * math.pi * W * ES * a ** 3)
     return -delta, force                              # separation = −overlap
