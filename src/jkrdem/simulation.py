@@ -144,10 +144,11 @@ class Simulation:
         self.pair = PairInteraction(model)
 
     def set_neighbor(self, skin: float) -> None:
-        """``neighbor skin bin``; keeps the rebuild schedule of ``neigh_modify``."""
-        old = self.neighbor
-        self.neighbor = NeighborList(skin)
-        self.set_neighbor_schedule(old.every, old.delay, old.check)
+        """``neighbor skin bin``. The list object (and the contact history it holds) stays: a new
+        skin only takes effect at the next build, which carries the history over."""
+        if skin < 0:
+            raise InputError(f"neighbor skin must be >= 0, got {skin}")
+        self.neighbor.skin = float(skin)
 
     def set_neighbor_schedule(self, every: int | None = None, delay: int | None = None,
                               check: bool | None = None) -> None:
