@@ -131,25 +131,23 @@ def check_global(c: Compute, ref: Reference, word: str) -> None:
 
 
 def check_peratom(c: Compute, ref: Reference, word: str) -> None:
-    if c.peratom_cols is None:
-        raise InputError(f"'{word}': compute {c.id} ({c.style}) has no per-atom values", token=word)
-    if c.peratom_cols == 0 and ref.index is not None:
-        raise InputError(f"'{word}': compute {c.id} gives a per-atom vector: write c_{c.id}",
-                         token=word)
-    if c.peratom_cols and (ref.index is None or not 1 <= ref.index <= c.peratom_cols):
-        raise InputError(f"'{word}': compute {c.id} gives {c.peratom_cols} per-atom columns: "
-                         f"write c_{c.id}[1] .. c_{c.id}[{c.peratom_cols}]", token=word)
+    _check_columns(c, ref, word, "per-atom", c.peratom_cols)
 
 
 def check_local(c: Compute, ref: Reference, word: str) -> None:
-    if c.local_cols is None:
-        raise InputError(f"'{word}': compute {c.id} ({c.style}) has no local values", token=word)
-    if c.local_cols == 0 and ref.index is not None:
-        raise InputError(f"'{word}': compute {c.id} gives a local vector: write c_{c.id}",
+    _check_columns(c, ref, word, "local", c.local_cols)
+
+
+def _check_columns(c: Compute, ref: Reference, word: str, kind: str, cols) -> None:
+    """A reference c_ID / c_ID[i] must match the compute's per-atom or local output shape."""
+    if cols is None:
+        raise InputError(f"'{word}': compute {c.id} ({c.style}) has no {kind} values", token=word)
+    if cols == 0 and ref.index is not None:
+        raise InputError(f"'{word}': compute {c.id} gives a {kind} vector: write c_{c.id}",
                          token=word)
-    if c.local_cols and (ref.index is None or not 1 <= ref.index <= c.local_cols):
-        raise InputError(f"'{word}': compute {c.id} gives {c.local_cols} local columns: "
-                         f"write c_{c.id}[1] .. c_{c.id}[{c.local_cols}]", token=word)
+    if cols and (ref.index is None or not 1 <= ref.index <= cols):
+        raise InputError(f"'{word}': compute {c.id} gives {cols} {kind} columns: "
+                         f"write c_{c.id}[1] .. c_{c.id}[{cols}]", token=word)
 
 
 def column(values: np.ndarray, ref: Reference) -> np.ndarray:

@@ -40,7 +40,7 @@ from ..compute.attributes import ATTRIBUTES, INTEGER_ATTRIBUTES, atom_values, ro
 from ..compute.base import check_local, check_peratom, column, get_compute, parse_reference
 from ..core.errors import InputError, unknown
 from .atomic import AtomicAppender, atomic_write
-from .outputs import Dump, _yes_no
+from .outputs import Dump, SortedById, _yes_no
 
 DEFAULT_FLOAT = "%r"        # Python repr: the shortest text that reads back as the same double
 DEFAULT_INT = "%d"
@@ -258,7 +258,7 @@ class TextDump(Dump):
             self._finalizer = None
 
 
-class CustomDump(TextDump):
+class CustomDump(SortedById, TextDump):
     """``dump ID group custom N file col ...``: per-atom columns; ``c_ID``/``c_ID[i]`` read a
     per-atom compute."""
 
@@ -270,14 +270,6 @@ class CustomDump(TextDump):
         for word in self.columns:
             check_column(word, self.style)
         self.sort = True
-
-    def _modify(self, key, value):
-        if key == "sort":
-            if value not in ("id", "off"):
-                raise unknown("dump_modify sort setting", value, ("id", "off"))
-            self.sort = value == "id"
-        else:
-            super()._modify(key, value)
 
     def check(self, sim) -> None:
         super().check(sim)

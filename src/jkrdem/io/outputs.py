@@ -132,3 +132,17 @@ class Dump(Output):
 
     def describe(self) -> str:
         return f"dump {self.id} {self.group} {self.style} {self.every} {self.filename}"
+
+
+class SortedById:
+    """``dump_modify ID sort id|off`` for per-particle dumps (jkrdem sorts by id by default)."""
+
+    sort = True
+
+    def _modify(self, key, value):
+        if key == "sort":
+            if value not in ("id", "off"):
+                raise unknown("dump_modify sort setting", value, ("id", "off"))
+            self.sort = value == "id"
+        else:
+            super()._modify(key, value)

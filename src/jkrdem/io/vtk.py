@@ -43,7 +43,7 @@ from ..compute.base import get_compute
 from ..core.errors import InputError
 from .atomic import atomic_path, atomic_write
 from .dump_text import check_column, check_column_refs, peratom_column
-from .outputs import Dump, _yes_no
+from .outputs import Dump, SortedById, _yes_no
 
 FORMATS = (".vtu", ".vtp", ".vtk")
 VECTORS = {("vx", "vy", "vz"): "v", ("fx", "fy", "fz"): "f",
@@ -249,7 +249,7 @@ class VTKDump(Dump):
             self.series.add(sim.time, sim.step, path)
 
 
-class ParticleVTKDump(VTKDump):
+class ParticleVTKDump(SortedById, VTKDump):
     """``dump ID group custom/vtk N file*.vtu|.vtp|.vtk col ...`` (LIGGGHTS)."""
 
     style = "custom/vtk"
@@ -264,14 +264,6 @@ class ParticleVTKDump(VTKDump):
         self.columns = list(columns)
         self.sort = True
         self.arrays = self._plan()
-
-    def _modify(self, key, value):
-        if key == "sort":
-            if value not in ("id", "off"):
-                raise unknown("dump_modify sort setting", value, ("id", "off"))
-            self.sort = value == "id"
-        else:
-            super()._modify(key, value)
 
     def _plan(self) -> list[tuple[str, tuple[str, ...]]]:
         """(array name, columns) in the order the columns first appear."""
