@@ -1,6 +1,6 @@
 """jkrdem against LAMMPS, side by side: the one benchmark command.
 
-    python bench/run.py                      # beds: jkr/hertz × 10k/100k × 1/2 threads, 3 pairs
+    python bench/run.py                      # start-up + beds: jkr/hertz × 10k/100k × 1/2 threads, 3 pairs
     python bench/run.py --suite all          # + pour, scaling to 1M with memory, start-up times
     python bench/run.py --suite beds --sizes 10k --pairs 5 --load 1   # with one core kept busy
 
@@ -173,7 +173,8 @@ def machine() -> dict:
 
 def main(argv=None) -> dict:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--suite", choices=("beds", "pour", "scaling", "startup", "all"), default="beds")
+    p.add_argument("--suite", choices=("standard", "beds", "pour", "scaling", "startup", "all"),
+                   default="standard", help="standard = startup + beds")
     p.add_argument("--models", nargs="+", default=["jkr", "hertz"])
     p.add_argument("--sizes", nargs="+", default=["10k", "100k"], choices=list(SIZES))
     p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
@@ -194,7 +195,8 @@ def main(argv=None) -> dict:
                "beds": [], "pour": [], "scaling": []}
     burner = Burner(args.load) if args.load else None
     try:
-        suites = ("startup", "beds", "pour", "scaling") if args.suite == "all" else (args.suite,)
+        suites = {"all": ("startup", "beds", "pour", "scaling"),
+                  "standard": ("startup", "beds")}.get(args.suite, (args.suite,))
         for name in suites:
             globals()[name](args, results)
     finally:
