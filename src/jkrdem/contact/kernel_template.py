@@ -137,10 +137,10 @@ def plane_wall_forces(x, v, omega, radius, mass, ptype, axis, position, wall_typ
     for i in prange(x.shape[0]):
         d = x[i, axis] - position
         ri = radius[i]
+        if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
+            continue   # decided before any row views are made: most particles are far away
         h = hist[i]
         c = coef[ptype[i] - 1, wt]
-        if abs(d) >= ri and h[ACTIVE] == 0.0:
-            continue
         sign = 1.0 if d >= 0.0 else -1.0
         dx0 = sign if axis == 0 else 0.0
         dx1 = sign if axis == 1 else 0.0

@@ -44,6 +44,12 @@ class PairInteraction:
         s = sim.state
         nl = sim.neighbor
         chunks = max(1, min(numba.get_num_threads(), s.n // 64 + 1))
+        if chunks == 1:
+            # one chunk: the kernel accumulates straight into f and torque, nothing to reduce
+            self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
+                                     nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
+                                     s.f[None], s.torque[None])
+            return
         if self._fbuf.shape[:2] != (chunks, s.n):
             self._fbuf = np.zeros((chunks, s.n, 3))
             self._tbuf = np.zeros((chunks, s.n, 3))
@@ -51,4 +57,3 @@ class PairInteraction:
                                  nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
                                  self._fbuf, self._tbuf)
         reduce_buffers(self._fbuf, self._tbuf, s.f, s.torque)
-

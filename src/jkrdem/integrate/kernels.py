@@ -58,18 +58,30 @@ def reduce_buffers(fbuf, tbuf, f, torque):
             torque[i, d] = st
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def first_bad(x, v, omega, lo, hi, fixed):
     """Index of the first particle with a non-finite value or outside a fixed boundary,
-    and why (1: not finite, 2: outside); (-1, 0) when all is well."""
-    for i in range(x.shape[0]):
+    and why (1: not finite, 2: outside); (-1, 0) when all is well. The parallel pass only
+    finds whether and where; the reason is read for that one particle."""
+    n = x.shape[0]
+    first = n
+    for i in prange(n):
+        ok = True
         for d in range(3):
             if not (math.isfinite(x[i, d]) and math.isfinite(v[i, d])
                     and math.isfinite(omega[i, d])):
-                return i, 1
-            if fixed[d] and (x[i, d] < lo[d] or x[i, d] > hi[d]):
-                return i, 2
-    return -1, 0
+                ok = False
+            elif fixed[d] and (x[i, d] < lo[d] or x[i, d] > hi[d]):
+                ok = False
+        if not ok:
+            first = min(first, i)
+    if first == n:
+        return -1, 0
+    for d in range(3):
+        if not (math.isfinite(x[first, d]) and math.isfinite(v[first, d])
+                and math.isfinite(omega[first, d])):
+            return first, 1
+    return first, 2
 
 
 @njit(cache=True, parallel=True)
