@@ -40,6 +40,8 @@ def _lines_per_step(n_side: int) -> float:
 
 
 def test_python_work_per_step_is_independent_of_particle_count():
-    small = _lines_per_step(4)      # 48 particles
-    large = _lines_per_step(20)     # 1200 particles
+    # 108 and 1200 particles: both above 64 per thread, so both take the same code path
+    # (one force buffer per thread, or writing straight into f on one core)
+    small = _lines_per_step(6)
+    large = _lines_per_step(20)
     assert large == small
