@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 
-import jkrdem
 from helpers import make_sim
 from jkrdem import InputError
 

@@ -40,11 +40,10 @@ from ..compute.attributes import ATTRIBUTES, INTEGER_ATTRIBUTES, atom_values, ro
 from ..compute.base import check_local, check_peratom, column, get_compute, parse_reference
 from ..core.errors import InputError, unknown
 from .atomic import AtomicAppender, atomic_write
-from .outputs import Dump, SortedById, _yes_no
+from .outputs import Dump, FormatSettings, SortedById, _yes_no
 
 DEFAULT_FLOAT = "%r"        # Python repr: the shortest text that reads back as the same double
 DEFAULT_INT = "%d"
-_FORMAT_KINDS = ("line", "int", "float", "none", "M (a column number)")
 
 
 def box_item(sim) -> str:
@@ -54,15 +53,6 @@ def box_item(sim) -> str:
     for d in range(3):
         lines.append(f"{box.lo[d]:-1.16e} {box.hi[d]:-1.16e}")
     return "\n".join(lines) + "\n"
-
-
-def _check_format(fmt: str, what: str) -> str:
-    try:
-        fmt % (1,)
-    except (TypeError, ValueError):
-        raise InputError(f"bad {what} '{fmt}': expected one C-style conversion such as %d, %g "
-                         "or %20.15g", token=fmt) from None
-    return fmt
 
 
 def format_rows(columns: list[np.ndarray], formats: list[str]) -> str:
@@ -140,7 +130,7 @@ def _publish_quietly(appender: AtomicAppender) -> None:
         pass
 
 
-class TextDump(Dump):
+class TextDump(FormatSettings, Dump):
     """What ``custom`` and ``local`` share: formats, extra items, the file handling."""
 
     MODIFY_KEYS = Dump.MODIFY_KEYS + ("format", "time", "units", "append", "flush")
@@ -165,30 +155,8 @@ class TextDump(Dump):
         self._finalizer = None
 
     # -- settings -------------------------------------------------------------------------
-    def set_format(self, which: str, fmt: str | None = None) -> None:
-        """``dump_modify format line|int|float|M string`` or ``format none``."""
-        if which == "none":
-            self.line_format = self.int_format = self.float_format = None
-            self.column_formats = {}
-        elif which == "line":
-            parts = fmt.split()
-            if len(parts) != len(self.columns):
-                raise InputError(f"dump_modify format line needs {len(self.columns)} formats "
-                                 f"(one per column), got {len(parts)}", token=fmt)
-            self.line_format = [_check_format(p, "dump format") for p in parts]
-        elif which == "int":
-            self.int_format = _check_format(fmt, "dump int format")
-        elif which == "float":
-            self.float_format = _check_format(fmt, "dump float format")
-        else:
-            try:
-                col = int(which)
-            except ValueError:
-                raise unknown("dump_modify format kind", which, _FORMAT_KINDS) from None
-            if not 1 <= col <= len(self.columns):
-                raise InputError(f"dump_modify format column {col} is not in "
-                                 f"1..{len(self.columns)}", token=which)
-            self.column_formats[col] = _check_format(fmt, "dump format")
+    def _format_items(self) -> list[str]:
+        return self.columns
 
     def _modify(self, key, value):
         if key == "time":

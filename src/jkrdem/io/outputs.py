@@ -146,3 +146,57 @@ class SortedById:
             self.sort = value == "id"
         else:
             super()._modify(key, value)
+
+
+def c_format(fmt: str, what: str, example: str = "%20.15g") -> str:
+    """A user's C-style format for one value, checked by using it once."""
+    try:
+        fmt % (1,)
+    except (TypeError, ValueError):
+        raise InputError(f"bad {what} '{fmt}': expected one C-style conversion such as %d, %g "
+                         f"or {example}", token=fmt) from None
+    return fmt
+
+
+class FormatSettings:
+    """``dump_modify``/``thermo_modify format line|int|float|N string|none`` for an output whose
+    items are ``_format_items()``; the class attributes word the messages."""
+
+    FORMAT_COMMAND = "dump_modify"
+    FORMAT_WHAT = "dump"
+    FORMAT_ITEM = "column"
+    FORMAT_KINDS = ("line", "int", "float", "none", "M (a column number)")
+    FORMAT_EXAMPLE = "%20.15g"
+
+    def _format_items(self) -> list[str]:
+        raise NotImplementedError
+
+    def _format(self, fmt: str, what: str) -> str:
+        return c_format(fmt, what, self.FORMAT_EXAMPLE)
+
+    def set_format(self, which: str, fmt: str | None = None) -> None:
+        items = self._format_items()
+        what = self.FORMAT_WHAT
+        if which == "none":
+            self.line_format = self.int_format = self.float_format = None
+            self.column_formats = {}
+        elif which == "line":
+            parts = fmt.split()
+            if len(parts) != len(items):
+                raise InputError(f"{self.FORMAT_COMMAND} format line needs {len(items)} formats "
+                                 f"(one per {self.FORMAT_ITEM}), got {len(parts)}", token=fmt)
+            self.line_format = [self._format(p, f"{what} format") for p in parts]
+        elif which == "int":
+            self.int_format = self._format(fmt, f"{what} int format")
+        elif which == "float":
+            self.float_format = self._format(fmt, f"{what} float format")
+        else:
+            try:
+                col = int(which)
+            except ValueError:
+                raise unknown(f"{self.FORMAT_COMMAND} format kind", which,
+                              self.FORMAT_KINDS) from None
+            if not 1 <= col <= len(items):
+                raise InputError(f"{self.FORMAT_COMMAND} format column {col} is not in "
+                                 f"1..{len(items)}", token=which)
+            self.column_formats[col] = self._format(fmt, f"{what} format")

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..compute.base import check_global, get_compute, global_value, parse_reference
 from ..core.errors import InputError, unknown
-from .outputs import NEVER, Output
+from .outputs import NEVER, FormatSettings, Output
 
 THERMO_ID = "thermo"           # the key of the thermo output in sim.outputs
 STYLES = {"one": ("step", "atoms", "ke")}
@@ -144,19 +144,13 @@ def check_keyword(sim, word: str) -> None:
                          token=ref.name, allowed=sorted(sim.fixes))
 
 
-def _c_format(fmt: str, what: str) -> str:
-    try:
-        fmt % (1,)
-    except (TypeError, ValueError):
-        raise InputError(f"bad {what} '{fmt}': expected one C-style conversion such as %d, "
-                         "%g or %12.6e", token=fmt) from None
-    return fmt
-
-
-class Thermo(Output):
+class Thermo(FormatSettings, Output):
     """The thermo table. ``keywords`` as ``thermo_style custom``; ``every`` as ``thermo N``."""
 
     INT_WIDTH, FLOAT_WIDTH = 10, 14
+    FORMAT_COMMAND, FORMAT_WHAT, FORMAT_ITEM = "thermo_modify", "thermo", "keyword"
+    FORMAT_KINDS = ("line", "int", "float", "N", "none")
+    FORMAT_EXAMPLE = "%12.6e"
 
     def __init__(self, every: int = 0, keywords=STYLES["one"]):
         self.n = 0
@@ -191,31 +185,8 @@ class Thermo(Output):
     def every(self) -> int:
         return self.n if self.n > 0 else NEVER
 
-    def set_format(self, which: str, fmt: str | None) -> None:
-        """``thermo_modify format line|int|float|N string`` (``format none`` resets all)."""
-        if which == "none":
-            self.line_format, self.int_format, self.float_format = None, None, None
-            self.column_formats = {}
-        elif which == "line":
-            parts = fmt.split()
-            if len(parts) != len(self.keywords):
-                raise InputError(f"thermo_modify format line needs {len(self.keywords)} formats "
-                                 f"(one per keyword), got {len(parts)}", token=fmt)
-            self.line_format = [_c_format(p, "thermo format") for p in parts]
-        elif which == "int":
-            self.int_format = _c_format(fmt, "thermo int format")
-        elif which == "float":
-            self.float_format = _c_format(fmt, "thermo float format")
-        else:
-            try:
-                col = int(which)
-            except ValueError:
-                raise unknown("thermo_modify format kind", which,
-                              ("line", "int", "float", "N", "none")) from None
-            if not 1 <= col <= len(self.keywords):
-                raise InputError(f"thermo_modify format column {col} is not in 1..{len(self.keywords)}",
-                                 token=which)
-            self.column_formats[col] = _c_format(fmt, "thermo format")
+    def _format_items(self) -> list[str]:
+        return self.keywords
 
     # -- output ---------------------------------------------------------------------------
     def headers(self) -> list[str]:
