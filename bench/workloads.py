@@ -2,6 +2,7 @@
 data files LAMMPS reads (identical initial state, zero contact history)."""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,21 @@ from jkrdem.io.lammps_data import SphereData, read_sphere_data
 
 HERE = Path(__file__).resolve().parent
 DATA_DIR = HERE / "data"
-SHIPPED_10K = Path(__file__).resolve().parents[2] / "shared" / "bench" / "data" / "jkr-bed-10k.data"
+
+
+def _shipped_bed() -> Path:
+    """The settled 10k bed of shared/bench (beside the checkout, as CI lays it out), or where
+    $JKRDEM_BENCH_10K points."""
+    candidates = [os.environ.get("JKRDEM_BENCH_10K"),
+                  Path(__file__).resolve().parents[2] / "shared" / "bench" / "data" / "jkr-bed-10k.data",
+                  "/work/shared/bench/data/jkr-bed-10k.data"]
+    for c in candidates:
+        if c and Path(c).exists():
+            return Path(c)
+    return Path(candidates[1])
+
+
+SHIPPED_10K = _shipped_bed()
 DT = 1.712273e-5          # 20% of the Rayleigh time
 SKIN = 2e-4
 GAMMA = 0.05              # JKR surface energy (LAMMPS 'jkr ... 0.05'); w = 2γ

@@ -25,8 +25,10 @@ except ImportError as exc:  # pragma: no cover - depends on the environment
 else:
     REASON = ""
 
-pytestmark = pytest.mark.skipif(LAMMPS is None, reason=REASON)
 DATA = workloads.SHIPPED_10K
+if LAMMPS is not None and not DATA.exists():
+    LAMMPS, REASON = None, f"benchmark bed {DATA} not found (set JKRDEM_BENCH_10K)"
+pytestmark = pytest.mark.skipif(LAMMPS is None, reason=REASON)
 
 
 def _lammps_forces(model: str, steps: int):

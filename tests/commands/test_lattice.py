@@ -1,10 +1,14 @@
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import jkrdem
 from jkrdem.io.lammps_data import read_sphere_data
 
-SHIPPED = "/work/shared/bench/data/jkr-bed-10k.data"
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+from workloads import SHIPPED_10K as SHIPPED  # noqa: E402
 
 
 def _sim(*lines):
@@ -39,6 +43,7 @@ def test_create_atoms_box_and_sphere_region():
     assert sim2.state.n == 7       # centre + 6 face neighbours at distance 0.5
 
 
+@pytest.mark.skipif(not SHIPPED.exists(), reason="shared/bench data not beside the checkout")
 def test_read_data_gives_the_same_particles_as_the_file():
     sim = _sim("boundary p p f", f"read_data {SHIPPED}")
     d = read_sphere_data(SHIPPED)
