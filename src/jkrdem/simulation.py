@@ -26,7 +26,6 @@ from .integrate.fixes import Fix
 from .neighbor import NeighborList
 from .parallel import ThreadAdvisor
 from . import report
-from .walls.primitive import PlaneWall
 
 _DEFAULT_SKIN = {"si": 0.001, "cgs": 0.1}        # LAMMPS defaults
 _DEFAULT_DT = {"si": 1e-8, "cgs": 1e-8}
@@ -81,6 +80,9 @@ class Simulation:
         self.check_mode = False      # ``jkrdem check``: runs validate and set up, nothing more
         self.log_stream = None       # a text file that receives every log line (log.jkrdem)
         self._resume = None          # what the forces were computed for (see _can_resume)
+        # fix state read from a restart, handed to a fix declared again with the same ID and style
+        self._restart_fix_state: dict[str, tuple[str, dict]] = {}
+        self.coarse_graining = 1.0   # ``coarsegraining ℓ``: inserted radii and skin are scaled by ℓ
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
@@ -173,14 +175,15 @@ class Simulation:
             self.unfix(fix.id)
         self.group_bit(fix.group)
         self.fixes[fix.id] = fix
+        saved = self._restart_fix_state.pop(fix.id, None)
+        if saved is not None and saved[0] == type(fix).__name__:
+            fix.load_state(saved[1])
         return fix
 
     def unfix(self, fix_id: str) -> None:
         if fix_id not in self.fixes:
             raise unknown("fix ID", fix_id, self.fixes, command="unfix")
-        fix = self.fixes.pop(fix_id)
-        if isinstance(fix, PlaneWall):
-            fix.remove(self)
+        self.fixes.pop(fix_id).remove(self)
 
     def define_group(self, name: str, rows) -> None:
         """Static group of the particles at ``rows`` (as LAMMPS, membership is not updated)."""
@@ -353,6 +356,8 @@ class Simulation:
                 numba.set_num_threads(advice)
         for fix in self.fixes.values():
             fix.initial_integrate(self)
+        for fix in self.fixes.values():
+            fix.pre_exchange(self)
         if self.neighbor.needs_rebuild(self.state):
             self.neighbor.build(self.state, self.box)
         self._compute_forces(update=True)
@@ -360,6 +365,8 @@ class Simulation:
             fix.final_integrate(self)
         self.step += 1
         self.time += self.dt
+        for fix in self.fixes.values():
+            fix.end_of_step(self)
         self._check_state()
         for out in self.outputs.values():
             if self.step % out.every == 0:

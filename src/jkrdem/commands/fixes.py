@@ -7,6 +7,8 @@ from ..core.errors import InputError, unknown
 from ..integrate.fixes import Gravity, MoveLinear, NVESphere
 from ..walls.primitive import PLANES, PlaneWall
 from .args import choice, expect, integer, number
+from .insert import INSERT_FIX_STYLES
+from .mesh import MESH_FIX_STYLES
 
 PROPERTY_KINDS = {"peratomtype": "peratomtype", "atomtype": "peratomtype",
                   "peratomtypepair": "peratomtypepair", "atomtypepair": "peratomtypepair",
@@ -103,6 +105,8 @@ FIX_STYLES = {
     "wall/gran": fix_wall_gran,
     "move": fix_move,
 }
+FIX_STYLES.update(INSERT_FIX_STYLES)
+FIX_STYLES.update(MESH_FIX_STYLES)
 
 
 def cmd_fix(runner, args):

@@ -6,7 +6,7 @@ import numba
 import numpy as np
 
 from ..integrate.kernels import reduce_buffers
-from .compose import compose
+from .compose import compose_model
 from .model import ContactModel, parse_model
 from .table import build_table, max_reach
 
@@ -21,7 +21,7 @@ class PairInteraction:
 
     def setup(self, sim) -> None:
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
-        self.kernels = compose(self.model.normal, self.model.tangential)
+        self.kernels = compose_model(self.model)
 
     def reach(self, r_max: float) -> float:
         return max_reach(self.model, self.coef, r_max)

@@ -1,6 +1,9 @@
 """Operations that act on particles every step (LIGGGHTS "fixes"): the integrator and body
-forces. Each has an ID, a group and up to three hooks the step loop calls in order:
-``initial_integrate`` → (neighbours, contact forces) → ``post_force`` → ``final_integrate``."""
+forces. Each has an ID, a group and hooks the step loop calls in order:
+``initial_integrate`` → ``pre_exchange`` (insertion: add particles before the neighbour check)
+→ (neighbours, contact forces) → ``post_force`` → ``final_integrate`` → ``end_of_step``.
+A fix with state that must survive a restart (moved mesh, random streams, insertion counters)
+returns it from ``state_dict`` and takes it back in ``load_state``."""
 from __future__ import annotations
 
 import numpy as np
@@ -32,7 +35,13 @@ class Fix:
     def setup(self, sim) -> None:
         """Called at the start of every run (after the neighbour list is built)."""
 
+    def remove(self, sim) -> None:
+        """Called by ``unfix`` (and when a fix is replaced): drop per-atom fields and the like."""
+
     def initial_integrate(self, sim) -> None:
+        pass
+
+    def pre_exchange(self, sim) -> None:
         pass
 
     def post_force(self, sim, update: bool) -> None:
@@ -40,6 +49,16 @@ class Fix:
 
     def final_integrate(self, sim) -> None:
         pass
+
+    def end_of_step(self, sim) -> None:
+        pass
+
+    def state_dict(self) -> dict:
+        """State beyond the parameters, for restarts: {name: numpy array | JSON-able value}."""
+        return {}
+
+    def load_state(self, state: dict) -> None:
+        """Take back what ``state_dict`` returned (the fix was declared again after a restart)."""
 
 
 class NVESphere(Fix):

@@ -9,7 +9,9 @@ computed with. As in LAMMPS, fixes are declared again by the script after ``read
 a fix declared with the same ID and parameters finds its state, and when everything matches,
 the next run goes on from the stored forces instead of recomputing them, so
 ``run 2N`` equals ``run N; write_restart; read_restart; run N`` exactly (same thread count).
-There are no random-number streams in the engine yet; the file has a ``rng`` group for them.
+Fix state beyond parameters (``Fix.state_dict``: a moved mesh, random streams, insertion
+counters) is stored per fix ID in the ``fixes`` group and handed back by ``Simulation.add_fix``
+to the fix of the same ID and style when the script declares it again.
 """
 from __future__ import annotations
 
@@ -63,7 +65,9 @@ def write_restart(sim, path: str | Path) -> None:
             nl.create_dataset(name.lstrip("_"), data=getattr(sim.neighbor, name, np.zeros(0)))
         for name in _NEIGHBOR_SCALARS:
             nl.attrs[name.lstrip("_")] = getattr(sim.neighbor, name)
-        h.create_group("rng")
+        fixes = h.create_group("fixes")
+        for fix_id, fix in sim.fixes.items():
+            _write_fix_state(fixes, fix_id, type(fix).__name__, fix.state_dict())
     os.replace(tmp, path)
     sim.log(f"restart written to {path} at step {sim.step}")
 
@@ -116,6 +120,8 @@ def read_restart(sim, path: str | Path) -> None:
         nl._layout_built = sim.state.layout_version
         sim.neighbor = nl
         sim.step, sim.time, sim.dt = int(a["step"]), float(a["time"]), float(a["dt"])
+        saved = h["fixes"].items() if "fixes" in h else ()
+        sim._restart_fix_state = {k.replace("|", "/"): _read_fix_state(g) for k, g in saved}
         fingerprint = str(a["resume_fingerprint"])
         sim._resume = (fingerprint, sim._particle_snapshot()) if fingerprint else None
     sim.log(f"restart read from {path}: {sim.state.n} particles at step {sim.step}")
@@ -133,3 +139,24 @@ def _read_particles(sim, group) -> None:
             s.add_field(name, values.shape[1:], values.dtype)
         s.field(name)[...] = values
     s._next_id = int(group.attrs["next_id"])
+
+
+def _write_fix_state(parent, fix_id: str, style: str, state: dict) -> None:
+    """Arrays as datasets, everything else as one JSON attribute (exact for floats: JSON
+    writes the shortest round-trip repr)."""
+    g = parent.create_group(fix_id.replace("/", "|"))
+    g.attrs["style"] = style
+    plain = {}
+    for key, value in state.items():
+        if isinstance(value, np.ndarray):
+            g.create_dataset(key, data=value)
+        else:
+            plain[key] = value
+    g.attrs["plain"] = json.dumps(plain)
+
+
+def _read_fix_state(g) -> tuple[str, dict]:
+    state = json.loads(g.attrs["plain"])
+    for key in g:
+        state[key] = g[key][()]
+    return str(g.attrs["style"]), state

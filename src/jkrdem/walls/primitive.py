@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contact.compose import compose
+from ..contact.compose import compose_model
 from ..contact.history import HIST_LEN
 from ..contact.model import ContactModel, parse_model
 from ..contact.table import build_table
@@ -44,7 +44,7 @@ class PlaneWall(Fix):
             raise InputError(f"wall {self.id}: material type {self.material_type} is not one of "
                              f"the box's types 1..{sim.ntypes}", token=str(self.material_type))
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
-        self._kernels = compose(self.model.normal, self.model.tangential)
+        self._kernels = compose_model(self.model)
         if not sim.state.has_field(self.history_field):
             sim.state.add_field(self.history_field, (HIST_LEN,))
 
