@@ -3,9 +3,9 @@ from .core.errors import InputError, JkrdemError, PhysicsError, SimulationError
 from .contact.model import ContactModel, parse_model
 from .integrate.fixes import Gravity, NVESphere
 from .simulation import Simulation
-from .walls.primitive import PlaneWall
+from .walls.primitive import CylinderWall, PlaneWall
 
 __version__ = "0.1.0"
 
-__all__ = ["Simulation", "ContactModel", "parse_model", "NVESphere", "Gravity", "PlaneWall",
+__all__ = ["Simulation", "ContactModel", "parse_model", "NVESphere", "Gravity", "PlaneWall", "CylinderWall",
            "JkrdemError", "InputError", "PhysicsError", "SimulationError", "__version__"]

@@ -13,7 +13,6 @@ from .contact import coefficients as C
 from .contact.summary import pair_lines, rayleigh_time as _rayleigh_time, wall_lines
 from .contact.table import critical_overlap
 from .integrate import kernels
-from .walls.primitive import PlaneWall
 
 
 def run_summary(sim, steps: int, seconds: float) -> None:
@@ -89,8 +88,8 @@ def report_setup(sim) -> None:
             for line in pair_lines(sim.pair.model, sim.pair.coef, typical):
                 sim.log("  " + line)
         for fix in sim.fixes.values():
-            if isinstance(fix, PlaneWall):
-                for line in wall_lines(fix.id, fix.model, fix.coef, typical, fix.material_type):
+            for material_type in getattr(fix, "wall_material_types", ()):
+                for line in wall_lines(fix.id, fix.model, fix.coef, typical, material_type):
                     sim.log("  " + line)
         check_timestep(sim, first=True)
 

@@ -5,15 +5,15 @@ from __future__ import annotations
 from ..contact.model import parse_model
 from ..core.errors import InputError, unknown
 from ..integrate.fixes import Gravity, MoveLinear, NVESphere
-from ..walls.primitive import PLANES, PlaneWall
+from ..walls.primitive import CYLINDERS, PLANES, CylinderWall, PlaneWall
 from .args import choice, expect, integer, number
 from .insert import INSERT_FIX_STYLES
-from .mesh import MESH_FIX_STYLES
+from .mesh import MESH_FIX_STYLES, wall_gran_mesh
 
 PROPERTY_KINDS = {"peratomtype": "peratomtype", "atomtype": "peratomtype",
                   "peratomtypepair": "peratomtypepair", "atomtypepair": "peratomtypepair",
                   "scalar": "scalar"}
-_LATER_WALLS = ("xcylinder", "ycylinder", "zcylinder")
+_PRIMITIVES = list(PLANES) + list(CYLINDERS)
 
 
 def fix_property_global(runner, fix_id, group, args):
@@ -72,11 +72,13 @@ def fix_wall_gran(runner, fix_id, group, args):
         got = f"'{args[0]}'" if args else "nothing"
         raise InputError(f"fix wall/gran needs 'model <normal> ...' first, got {got} (LIGGGHTS 3 "
                          f"syntax: {usage})", token=args[0] if args else "wall/gran")
-    if "mesh" in args:
-        raise InputError("mesh walls are not available yet in this version", token="mesh")
+    if "mesh" in args and "primitive" not in args:
+        at = args.index("mesh")
+        wall_gran_mesh(runner, fix_id, group, parse_model(args[:at]), args[at + 1:])
+        return
     if "primitive" not in args:
-        raise InputError("fix wall/gran needs 'primitive type T xplane|yplane|zplane P' after the "
-                         "model", token=args[-1])
+        raise InputError("fix wall/gran needs 'primitive type T xplane|yplane|zplane P' or "
+                         "'mesh n_meshes N meshes ID...' after the model", token=args[-1])
     at = args.index("primitive")
     model = parse_model(args[:at])
     rest = args[at + 1:]
@@ -86,16 +88,23 @@ def fix_wall_gran(runner, fix_id, group, args):
     if len(rest) < 4:
         expect(rest, 4, "primitive type T xplane|yplane|zplane P")
     t = integer(rest[1], "the wall's material type T")
-    plane = rest[2]
-    if plane in _LATER_WALLS:
-        raise InputError(f"primitive wall '{plane}' is not available yet in this version",
-                         token=plane, allowed=list(PLANES), suggestion="")
-    choice(plane, PLANES, "primitive wall")
-    position = number(rest[3], f"the {plane} position")
-    if len(rest) > 4:
-        raise InputError(f"unknown keyword '{rest[4]}' after the primitive wall (none are "
-                         "supported yet)", token=rest[4])
-    runner.sim.add_fix(PlaneWall(fix_id, model, plane, position, t, group))
+    shape = choice(rest[2], _PRIMITIVES, "primitive wall")
+    nargs = 1 if shape in PLANES else 3
+    values = rest[3:3 + nargs]
+    if len(values) < nargs:
+        expect(rest, 3 + nargs, f"primitive type T {shape} " + ("P" if nargs == 1 else "R c1 c2"))
+    what = ("position",) if nargs == 1 else ("radius", "first axis coordinate",
+                                             "second axis coordinate")
+    values = [number(v, f"the {shape} {w}") for v, w in zip(values, what)]
+    if len(rest) > 3 + nargs:
+        extra = rest[3 + nargs]
+        raise InputError(f"unknown keyword '{extra}' after the primitive wall (none are "
+                         "supported yet)", token=extra)
+    if shape in PLANES:
+        wall = PlaneWall(fix_id, model, shape, values[0], t, group)
+    else:
+        wall = CylinderWall(fix_id, model, shape, values[0], values[1], values[2], t, group)
+    runner.sim.add_fix(wall)
 
 
 FIX_STYLES = {

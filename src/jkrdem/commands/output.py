@@ -10,6 +10,7 @@ from __future__ import annotations
 from ..compute import create_compute, remove_compute
 from ..compute.base import parse_reference
 from ..core.errors import InputError, unknown
+from ..io import mesh_dump
 from ..io.dump_text import CustomDump, LocalDump
 from ..io.thermo import (STYLES, THERMO_ID, Thermo, check_keyword, ensure_thermo,
                          thermo_keywords)
@@ -131,6 +132,14 @@ def dump_local_gran_vtk(runner, did, group, every, file, args):
     return ContactVTKDump(did, group, every, file, args[0])
 
 
+def dump_mesh_stl(runner, did, group, every, file, args):
+    return mesh_dump.stl_dump(runner.sim, did, group, every, file, args)
+
+
+def dump_mesh_vtk(runner, did, group, every, file, args):
+    return mesh_dump.vtk_dump(runner.sim, did, group, every, file, args)
+
+
 DUMP_STYLES = {
     "custom": dump_custom,
     "atom": dump_atom,
@@ -138,6 +147,8 @@ DUMP_STYLES = {
     "custom/vtk": dump_custom_vtk,
     "vtk": dump_custom_vtk,               # LAMMPS' name of the same thing
     "local/gran/vtk": dump_local_gran_vtk,
+    "mesh/stl": dump_mesh_stl,
+    "mesh/vtk": dump_mesh_vtk,
 }
 
 

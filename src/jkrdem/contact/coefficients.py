@@ -22,7 +22,30 @@ THORNTON = 8        # 1.0 with frictionLimit thornton
 BREAK_RATIO = 9     # contact breaks at δ = −BREAK_RATIO·δ_c (jkr/general): 1 or 0.48075
 V_CHAR = 10         # characteristicVelocity (hooke)
 HOOKE_DAMP = 11     # 1/(1 + (π/ln e)²), 0 for e = 1 (hooke)
-NCOEF = 12
+MU_R = 12           # coefficientRollingFriction μ_r (rolling_friction cdt|epsd2, spec §6)
+COH_K = 13          # cohesion sjkr|sjkr2: cohesionEnergyDensity k [energy/length³] (spec §7)
+TANG_REDUCE = 14    # 1.0 with tangential_reduce on: friction sees the sjkr force too
+DISABLE_N = 15      # 1.0 with disableNormalWhenBonded on
+DISABLE_T = 16      # 1.0 with disableTangentialWhenBonded on
+# cohesion bond (spec §7); the bond kernels read these only when the model has a bond
+B_LAMBDA = 17       # radiusMultiplierBond λ: r_b = λ·min(r_i, r_j); 0 = this type pair never bonds
+B_KN = 18           # normalBondStiffnessPerUnitArea
+B_KT = 19           # tangentialBondStiffnessPerUnitArea
+B_DMAX = 20         # centre distance beyond which the bond breaks (maxDistanceBond, see table.py)
+B_SIGMA = 21        # maxSigmaBond (stressBreak on)
+B_TAU = 22          # maxTauBond (stressBreak on)
+B_CREATE = 23       # createDistanceBond: bonds form between centres closer than this
+B_DAMP_FN = 24      # dampingNormalForceBond α (0 with dampingBond off)
+B_DAMP_FT = 25      # dampingTangentialForceBond
+B_DAMP_TN = 26      # dampingNormalTorqueBond
+B_DAMP_TT = 27      # dampingTangentialTorqueBond
+B_STRESS = 28       # 1.0 with stressBreak on
+B_TENSION = 29      # tensionStress on: the bond carries tension
+B_COMPRESSION = 30  # compressionStress on: the bond carries compression
+B_SHEAR = 31        # shearStress on: the bond carries shear force
+B_NTORQUE = 32      # normalTorqueStress on: the bond carries a twisting moment
+B_TTORQUE = 33      # shearTorqueStress on: the bond carries a bending moment
+NCOEF = 34
 
 SQRT_5_6 = math.sqrt(5.0 / 6.0)
 # δ/δ_c at the maximum tension of the JKR curve (a/a0 = 2^(-2/3)), from the universal relation

@@ -45,3 +45,286 @@ def plane_wall_forces(x, v, omega, radius, mass, ptype, axis, position, wall_typ
         torque[i, 2] += res[6]
 
 
+
+
+@njit(cache=True, parallel=True)
+def cylinder_wall_forces(x, v, omega, radius, mass, ptype, axis, cyl_radius, c1, c2, wall_type,
+                         hist, coef, dt, update, f, torque):
+    """Primitive cylinder wall of radius ``cyl_radius`` around the line through (c1, c2) along
+    ``axis``; a particle inside is pushed towards the axis, one outside away from it (LIGGGHTS
+    primitive walls act on both sides). R* = r_i as for every wall (spec §0)."""
+    wt = wall_type - 1
+    a1 = 1 if axis == 0 else 0
+    a2 = 1 if axis == 2 else 2
+    for i in prange(x.shape[0]):
+        p1 = x[i, a1] - c1
+        p2 = x[i, a2] - c2
+        rho = math.sqrt(p1 * p1 + p2 * p2)
+        d = cyl_radius - rho            # > 0 inside
+        ri = radius[i]
+        if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
+            continue
+        h = hist[i]
+        c = coef[ptype[i] - 1, wt]
+        dist = max(abs(d), 1e-300)
+        # unit normal from the wall to the particle: towards the axis inside, away outside
+        sign = -1.0 if d >= 0.0 else 1.0
+        rinv = 1.0 / max(rho, 1e-300)
+        n1 = sign * p1 * rinv
+        n2 = sign * p2 * rinv
+        nx = n1 if a1 == 0 else 0.0
+        ny = n1 if a1 == 1 else (n2 if a2 == 1 else 0.0)
+        nz = n2 if a2 == 2 else 0.0
+        res = _contact_core(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0,
+                            ri, mass[i], v[i, 0], v[i, 1], v[i, 2], 0.0, 0.0, 0.0,
+                            omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h, c, dt, update)
+        if not res[0]:
+            continue
+        f[i, 0] += res[1]
+        f[i, 1] += res[2]
+        f[i, 2] += res[3]
+        torque[i, 0] += res[4]
+        torque[i, 1] += res[5]
+        torque[i, 2] += res[6]
+
+
+@njit(cache=True, inline="always")
+def _closest_on_triangle(px, py, pz, tri):
+    """Closest point of triangle ``tri`` (3×3 corners) to p and which feature it lies on:
+    0 face, 1 edge, 2 vertex (Ericson, Real-Time Collision Detection §5.1.5, by Voronoi
+    regions, so the feature is decided exactly rather than by a tolerance)."""
+    ax, ay, az = tri[0, 0], tri[0, 1], tri[0, 2]
+    abx, aby, abz = tri[1, 0] - ax, tri[1, 1] - ay, tri[1, 2] - az
+    acx, acy, acz = tri[2, 0] - ax, tri[2, 1] - ay, tri[2, 2] - az
+    apx, apy, apz = px - ax, py - ay, pz - az
+    d1 = abx * apx + aby * apy + abz * apz
+    d2 = acx * apx + acy * apy + acz * apz
+    if d1 <= 0.0 and d2 <= 0.0:
+        return ax, ay, az, 2
+    bpx, bpy, bpz = px - tri[1, 0], py - tri[1, 1], pz - tri[1, 2]
+    d3 = abx * bpx + aby * bpy + abz * bpz
+    d4 = acx * bpx + acy * bpy + acz * bpz
+    if d3 >= 0.0 and d4 <= d3:
+        return tri[1, 0], tri[1, 1], tri[1, 2], 2
+    vc = d1 * d4 - d3 * d2
+    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
+        t = d1 / (d1 - d3)
+        return ax + t * abx, ay + t * aby, az + t * abz, 1
+    cpx, cpy, cpz = px - tri[2, 0], py - tri[2, 1], pz - tri[2, 2]
+    d5 = abx * cpx + aby * cpy + abz * cpz
+    d6 = acx * cpx + acy * cpy + acz * cpz
+    if d6 >= 0.0 and d5 <= d6:
+        return tri[2, 0], tri[2, 1], tri[2, 2], 2
+    vb = d5 * d2 - d1 * d6
+    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
+        t = d2 / (d2 - d6)
+        return ax + t * acx, ay + t * acy, az + t * acz, 1
+    va = d3 * d6 - d5 * d4
+    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
+        t = (d4 - d3) / ((d4 - d3) + (d5 - d6))
+        bx, by, bz = tri[1, 0], tri[1, 1], tri[1, 2]
+        return (bx + t * (tri[2, 0] - bx), by + t * (tri[2, 1] - by), bz + t * (tri[2, 2] - bz), 1)
+    denom = 1.0 / (va + vb + vc)
+    v_ = vb * denom
+    w_ = vc * denom
+    return (ax + abx * v_ + acx * w_, ay + aby * v_ + acy * w_, az + abz * v_ + acz * w_, 0)
+
+
+@njit(cache=True)
+def _point_triangle_distance(px, py, pz, tri):
+    qx, qy, qz, _ = _closest_on_triangle(px, py, pz, tri)
+    return math.sqrt((px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2)
+
+
+@njit(cache=True, parallel=True)
+def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tris, tri_normal,
+                     tri_type, tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n,
+                     force_tri, slot_f, slot_q, coef, dt, update, nchunks, f, torque):
+    """Contacts of the particles with triangle meshes.
+
+    ``cand_start``/``cand_tri``: per particle (CSR) the triangles within reach at the last
+    build. The wall velocity at a point p of triangle t is A + W × p with (A, W) =
+    (``tri_vel_a[t]``, ``tri_vel_w[t]``) (translation, rotation and surface velocity of its mesh).
+
+    One surface, one contact: a sphere over a shared edge or vertex of a flat mesh finds the same
+    closest point on every triangle around it, and those are merged (face before edge before
+    vertex, then lowest triangle index); an edge or vertex contact is also dropped when its point
+    lies on another touching triangle that is closer (a convex edge seen from the face side).
+    History lives in ``MAXC`` slots per particle (``slot_tri``: triangle index + 1, 0 empty); a
+    contact that moves to a neighbouring triangle takes over the slot of the contact that ended,
+    the one whose normal is closest to its own, so the tangential spring and the JKR neck carry
+    over. ``force_tri``/``slot_f``/``slot_q`` receive each contact's triangle, force on the
+    particle and contact point (mesh forces and stresses), also when the history is not updated.
+    Scratch arrays are made once per chunk of particles, not per particle.
+    """
+    maxc = slot_tri.shape[1]
+    hlen = slot_hist.shape[2]
+    n = x.shape[0]
+    for ch in prange(nchunks):
+        kt = np.empty(_KMAX, dtype=np.int64)
+        kq = np.empty((_KMAX, 3))
+        kd = np.empty(_KMAX)
+        kf = np.empty(_KMAX, dtype=np.int64)
+        nrm = np.empty((_KMAX, 3))
+        keep = np.empty(_KMAX, dtype=np.bool_)
+        src = np.empty(_KMAX, dtype=np.int64)
+        hloc = np.empty((_KMAX, hlen))
+        claimed = np.empty(maxc, dtype=np.bool_)
+        out_tri = np.empty(maxc, dtype=np.int64)
+        out_hist = np.empty((maxc, hlen))
+        out_n = np.empty((maxc, 3))
+        out_f = np.empty((maxc, 3))
+        out_q = np.empty((maxc, 3))
+        for i in range((ch * n) // nchunks, ((ch + 1) * n) // nchunks):
+            c0 = cand_start[i]
+            c1 = cand_start[i + 1]
+            if c0 == c1 and slot_tri[i, 0] == 0:
+                force_tri[i] = 0
+                continue    # slots fill from the front: no candidates and no history
+            ri = radius[i]
+            nk = _potential_contacts(x[i], ri, c0, c1, cand_tri, tris, reach, slot_tri[i],
+                                     kt, kq, kd, kf)
+            nk = _one_contact_per_point(x[i], ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nrm)
+            _match_slots(nk, kt, nrm, slot_tri[i], slot_n[i], claimed, src)
+            out_tri[:] = 0
+            out_hist[:] = 0.0
+            out_n[:] = 0.0
+            out_f[:] = 0.0
+            out_q[:] = 0.0
+            nout = 0
+            for a in range(nk):
+                h = hloc[a]
+                if src[a] >= 0:
+                    h[:] = slot_hist[i, src[a]]
+                else:
+                    h[:] = 0.0
+                t = kt[a]
+                qx, qy, qz = kq[a, 0], kq[a, 1], kq[a, 2]
+                aw = tri_vel_a[t]
+                ww = tri_vel_w[t]
+                d = max(kd[a], 1e-300)
+                res = _contact_core(nrm[a, 0] * d, nrm[a, 1] * d, nrm[a, 2] * d, d * d, ri, ri,
+                                    0.0, ri, mass[i], v[i, 0], v[i, 1], v[i, 2],
+                                    aw[0] + ww[1] * qz - ww[2] * qy,
+                                    aw[1] + ww[2] * qx - ww[0] * qz,
+                                    aw[2] + ww[0] * qy - ww[1] * qx,
+                                    omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h,
+                                    coef[ptype[i] - 1, tri_type[t] - 1], dt, update)
+                if not res[0] or nout == maxc:
+                    continue
+                f[i, 0] += res[1]
+                f[i, 1] += res[2]
+                f[i, 2] += res[3]
+                torque[i, 0] += res[4]
+                torque[i, 1] += res[5]
+                torque[i, 2] += res[6]
+                out_tri[nout] = t + 1
+                out_hist[nout] = h
+                out_n[nout] = nrm[a]
+                out_f[nout, 0], out_f[nout, 1], out_f[nout, 2] = res[1], res[2], res[3]
+                out_q[nout, 0], out_q[nout, 1], out_q[nout, 2] = qx, qy, qz
+                nout += 1
+            force_tri[i] = out_tri
+            slot_f[i] = out_f
+            slot_q[i] = out_q
+            if update:
+                slot_tri[i] = out_tri
+                slot_hist[i] = out_hist
+                slot_n[i] = out_n
+
+
+_KMAX = 16      # triangles one sphere can touch at once before the merge (ample: 6 at a vertex)
+
+
+@njit(cache=True)
+def _potential_contacts(p, ri, c0, c1, cand_tri, tris, reach, slots, kt, kq, kd, kf):
+    """Candidates touching now, or held beyond touch (JKR neck) by a slot of their triangle."""
+    nk = 0
+    for k in range(c0, c1):
+        t = cand_tri[k]
+        qx, qy, qz, feat = _closest_on_triangle(p[0], p[1], p[2], tris[t])
+        d = math.sqrt((p[0] - qx) ** 2 + (p[1] - qy) ** 2 + (p[2] - qz) ** 2)
+        if d >= ri:
+            if d >= ri + reach:
+                continue
+            held = False
+            for s in range(slots.shape[0]):
+                if slots[s] == t + 1:
+                    held = True
+            if not held:
+                continue
+        if nk < kt.shape[0]:
+            kt[nk] = t
+            kq[nk, 0], kq[nk, 1], kq[nk, 2] = qx, qy, qz
+            kd[nk] = d
+            kf[nk] = feat
+            nk += 1
+    return nk
+
+
+@njit(cache=True)
+def _one_contact_per_point(p, ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nrm):
+    """Merge contacts at the same surface point and drop edge/vertex contacts shadowed by a
+    closer triangle that contains their point; compacts the arrays and fills unit normals."""
+    tol = 1e-9 * ri
+    for a in range(nk):
+        keep[a] = True
+        for b in range(nk):
+            if a == b:
+                continue
+            same = (abs(kq[a, 0] - kq[b, 0]) <= tol and abs(kq[a, 1] - kq[b, 1]) <= tol
+                    and abs(kq[a, 2] - kq[b, 2]) <= tol)
+            if same:
+                if kf[b] < kf[a] or (kf[b] == kf[a] and kt[b] < kt[a]):
+                    keep[a] = False
+                    break
+            elif (kf[a] > 0 and kd[b] < kd[a] - tol
+                  and _point_triangle_distance(kq[a, 0], kq[a, 1], kq[a, 2], tris[kt[b]]) <= tol):
+                keep[a] = False
+                break
+    m = 0
+    for a in range(nk):
+        if not keep[a]:
+            continue
+        kt[m] = kt[a]
+        kq[m] = kq[a]
+        kd[m] = kd[a]
+        kf[m] = kf[a]
+        d = kd[m]
+        if d > 1e-300:
+            inv = 1.0 / d
+            nrm[m, 0] = (p[0] - kq[m, 0]) * inv
+            nrm[m, 1] = (p[1] - kq[m, 1]) * inv
+            nrm[m, 2] = (p[2] - kq[m, 2]) * inv
+        else:   # centre exactly on the surface: the face normal
+            nrm[m] = tri_normal[kt[m]]
+        m += 1
+    return m
+
+
+@njit(cache=True)
+def _match_slots(nk, kt, nrm, slots, slot_n, claimed, src):
+    """``src[a]``: the history slot contact ``a`` continues (-1: a new contact). The slot of the
+    same triangle first; else an ended contact whose normal is within 60° of this one's (the
+    sphere rolled onto a neighbouring triangle of the same surface)."""
+    maxc = slots.shape[0]
+    claimed[:] = False
+    for a in range(nk):
+        src[a] = -1
+        for s in range(maxc):
+            if slots[s] == kt[a] + 1 and not claimed[s]:
+                src[a] = s
+                claimed[s] = True
+                break
+    for a in range(nk):
+        if src[a] >= 0:
+            continue
+        best_dot = 0.5
+        for s in range(maxc):
+            if slots[s] > 0 and not claimed[s]:
+                dot = slot_n[s, 0] * nrm[a, 0] + slot_n[s, 1] * nrm[a, 1] + slot_n[s, 2] * nrm[a, 2]
+                if dot > best_dot:
+                    best_dot = dot
+                    src[a] = s
+        if src[a] >= 0:
+            claimed[src[a]] = True

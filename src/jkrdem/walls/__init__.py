@@ -1,3 +1,3 @@
-from .primitive import PlaneWall
+from .primitive import CylinderWall, PlaneWall
 
-__all__ = ["PlaneWall"]
+__all__ = ["PlaneWall", "CylinderWall"]

@@ -1,4 +1,5 @@
-"""Primitive walls (``fix ID all wall/gran model ... primitive type T xplane|yplane|zplane P``).
+"""Primitive walls (``fix ID all wall/gran model ... primitive type T xplane|yplane|zplane P``
+and ``... xcylinder|ycylinder|zcylinder R c1 c2``).
 
 A wall is a contact partner of infinite radius and mass with its own material type; it uses
 the same composed contact kernel as particle pairs. Its per-particle contact history is a
@@ -16,28 +17,27 @@ from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 
 PLANES = {"xplane": 0, "yplane": 1, "zplane": 2}
+CYLINDERS = {"xcylinder": 0, "ycylinder": 1, "zcylinder": 2}
 
 
-class PlaneWall(Fix):
-    """Plane x[axis] = position; particles on either side are pushed away from it."""
+class PrimitiveWall(Fix):
+    """What every primitive wall shares: model, material type, coefficient table, history."""
 
-    def __init__(self, id: str, model: ContactModel | str, plane: str, position: float,
-                 material_type: int, group: str = "all"):
+    def __init__(self, id: str, model: ContactModel | str, material_type: int, group: str):
         super().__init__(id, group)
         self.model = parse_model(model) if isinstance(model, str) else model
-        if plane not in PLANES:
-            raise unknown("primitive wall", plane, PLANES)
-        self.plane = plane
-        self.axis = PLANES[plane]
-        self.position = float(position)
         self.material_type = int(material_type)
-        self.velocity = np.zeros(3)
         self.coef = None
         self._kernels = None
 
     @property
     def history_field(self) -> str:
         return f"wallhist:{self.id}"
+
+    @property
+    def wall_material_types(self) -> tuple[int, ...]:
+        """Material types the start-up summary reports the wall contact for."""
+        return (self.material_type,)
 
     def setup(self, sim) -> None:
         if not 1 <= self.material_type <= sim.ntypes:
@@ -51,9 +51,48 @@ class PlaneWall(Fix):
     def remove(self, sim) -> None:
         sim.state.remove_field(self.history_field)
 
+
+class PlaneWall(PrimitiveWall):
+    """Plane x[axis] = position; particles on either side are pushed away from it."""
+
+    def __init__(self, id: str, model: ContactModel | str, plane: str, position: float,
+                 material_type: int, group: str = "all"):
+        super().__init__(id, model, material_type, group)
+        if plane not in PLANES:
+            raise unknown("primitive wall", plane, PLANES)
+        self.plane = plane
+        self.axis = PLANES[plane]
+        self.position = float(position)
+        self.velocity = np.zeros(3)
+
     def post_force(self, sim, update: bool) -> None:
         s = sim.state
         self._kernels.plane_wall_forces(
             s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.position,
             self.material_type, self.velocity, s.field(self.history_field), self.coef, sim.dt,
+            update, s.f, s.torque)
+
+
+class CylinderWall(PrimitiveWall):
+    """Cylinder of radius R around the axis line through (c1, c2) (the two other coordinates in
+    x, y, z order, as LIGGGHTS: ``zcylinder R cx cy``). Inside, particles are pushed towards the
+    axis; outside, away from it."""
+
+    def __init__(self, id: str, model: ContactModel | str, cylinder: str, radius: float,
+                 c1: float, c2: float, material_type: int, group: str = "all"):
+        super().__init__(id, model, material_type, group)
+        if cylinder not in CYLINDERS:
+            raise unknown("primitive wall", cylinder, CYLINDERS)
+        if radius <= 0:
+            raise InputError(f"{cylinder} radius must be positive, got {radius}", token=str(radius))
+        self.cylinder = cylinder
+        self.axis = CYLINDERS[cylinder]
+        self.radius = float(radius)
+        self.center = (float(c1), float(c2))
+
+    def post_force(self, sim, update: bool) -> None:
+        s = sim.state
+        self._kernels.cylinder_wall_forces(
+            s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.radius, self.center[0],
+            self.center[1], self.material_type, s.field(self.history_field), self.coef, sim.dt,
             update, s.f, s.torque)

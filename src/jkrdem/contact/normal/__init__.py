@@ -7,6 +7,8 @@
 ``force(δ, v_n, a, R, m, c)``  (F_n, F_n,c): normal force (positive = repulsive) and the force
                                 handed to the Coulomb limit of friction (and rolling)
 ``tangential_coefficients(δ, a, R, m, c)``  (k_t, γ_t) for the tangential model
+``spring_force(δ, a, R, m, c)``  the elastic spring force k_n δ (no dashpot, no adhesion: for
+                                ``jkr*`` the Hertz force), which rolling friction cdt uses (spec §6)
 
 R is R*, m is m*, c the coefficient row of the type pair (``contact/coefficients.py``).
 """

@@ -45,3 +45,9 @@ def tangential_coefficients(delta, a, R, m, c):
     kt = 8.0 * c[G_STAR] * a
     gamma_t = -2.0 * SQRT_5_6 * c[BETA] * math.sqrt(kt * m) * c[TDAMP]
     return kt, gamma_t
+
+
+@njit(cache=True, inline="always")
+def spring_force(delta, a, R, m, c):
+    # k_n δ = (4/3)E*·sqrt(R*δ)·δ, a = sqrt(R*δ)
+    return (4.0 / 3.0) * c[E_STAR] * a * delta

@@ -48,3 +48,8 @@ def force(delta, vn, a, R, m, c):
 def tangential_coefficients(delta, a, R, m, c):
     kn = _stiffness(R, m, c)
     return kn, math.sqrt(4.0 * m * kn * c[HOOKE_DAMP]) * c[TDAMP]
+
+
+@njit(cache=True, inline="always")
+def spring_force(delta, a, R, m, c):
+    return _stiffness(R, m, c) * delta

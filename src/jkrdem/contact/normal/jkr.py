@@ -15,6 +15,7 @@ Forces (only for δ > 0, the model "neglects non-contact forces"):
     F_n,c = k_n δ − γ_n v_n           the "original Hertz contact force" given to friction
             (``frictionLimit thornton``: |F_JKR + 2F_c| with F_c = 1.5π w R*)
     k_t = 8G*·sqrt(R*δ), γ_t as hertz.
+    Rolling friction (cdt) sees the elastic Hertz force k_n δ = (4/3)E*·sqrt(R*δ)·δ (spec §6).
 At δ → 0⁺ the force is −(4/3)π w R* = −(8/9)F_c. With e = 1 the force is a function of δ alone,
 so impacts are conservative.
 """
@@ -98,3 +99,11 @@ def force(delta, vn, a, R, m, c):
 def tangential_coefficients(delta, a, R, m, c):
     kt = 8.0 * c[G_STAR] * math.sqrt(R * delta)
     return kt, -2.0 * SQRT_5_6 * c[BETA] * math.sqrt(kt * m) * c[TDAMP]
+
+
+@njit(cache=True, inline="always")
+def spring_force(delta, a, R, m, c):
+    """The elastic Hertz force k_n δ (not F_JKR: rolling friction never sees the adhesion)."""
+    if delta <= 0.0:
+        return 0.0
+    return (4.0 / 3.0) * c[E_STAR] * math.sqrt(R * delta) * delta

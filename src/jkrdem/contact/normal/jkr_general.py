@@ -13,13 +13,14 @@ Same F_JKR(a), a(δ), w and settings as ``jkr`` (see ``jkr.py``), plus the per-c
 Damping: the hertz dashpot for δ > 0, none in the neck. k_t = 8G*·a, γ_t from S_t = k_t.
 Coulomb limit (default ``frictionLimit thornton``): μ·|F_JKR + 2F_c|, F_c = 1.5π w R*;
 with ``frictionLimit hertz`` the Hertz force k_n δ − γ_n v_n (zero in the neck).
+Rolling friction (cdt) sees the elastic Hertz force k_n δ, zero in the neck (``jkr.spring_force``).
 """
 import math
 
 from numba import njit
 
 from ..coefficients import BETA, BREAK_RATIO, C_JKR, E_STAR, SQRT_5_6, TDAMP, G_STAR
-from .jkr import coulomb_force, critical_overlap, elastic_force, sqrt_contact_radius
+from .jkr import coulomb_force, critical_overlap, elastic_force, spring_force, sqrt_contact_radius  # noqa: F401
 
 
 @njit(cache=True, inline="always")

@@ -1,0 +1,148 @@
+"""Triangle meshes (``fix ID all mesh/surface file F.stl type T ...``) and their motion state.
+
+A :class:`TriangleMesh` is geometry plus the velocity field of its surface, which is affine:
+v(p) = A + W × p, the sum of the mesh's prescribed motions (``fix move/mesh``) and its conveyor
+velocities (``surface_vel``, ``surface_ang_vel``), which move the surface without moving the
+geometry. The mesh is a fix only so that scripts can name it; it applies no forces itself:
+``fix wall/gran ... mesh`` (mesh_wall.py) does.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..core.errors import InputError
+from ..integrate.fixes import Fix
+
+
+def rotation_matrix(axis, angle_rad: float) -> np.ndarray:
+    """Right-handed rotation by ``angle_rad`` about ``axis`` (Rodrigues)."""
+    a = np.asarray(axis, dtype=np.float64)
+    norm = np.linalg.norm(a)
+    if a.shape != (3,) or norm == 0.0:
+        raise InputError(f"rotation axis must be a nonzero 3-vector, got {list(axis)}")
+    a = a / norm
+    k = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    return np.eye(3) + np.sin(angle_rad) * k + (1.0 - np.cos(angle_rad)) * (k @ k)
+
+
+class TriangleMesh:
+    """Triangles (ntri, 3, 3), their material type and the velocity field of the surface."""
+
+    def __init__(self, vertices, material_type: int, name: str = "mesh"):
+        v = np.ascontiguousarray(vertices, dtype=np.float64)
+        if v.ndim != 3 or v.shape[1:] != (3, 3):
+            raise InputError(f"mesh {name}: triangles must have shape (n, 3, 3), got {v.shape}")
+        self.name = name
+        self.vertices = v
+        self.material_type = int(material_type)
+        self.surface_velocity = np.zeros(3)        # conveyor: A part
+        self.surface_omega = np.zeros(3)           # conveyor: W part
+        self.surface_origin = np.zeros(3)
+        self.motions: list = []                    # move/mesh fixes, in the order declared
+        self.track_stress = False                  # mesh/surface/stress: per-triangle forces
+        self.triangle_force = np.zeros((len(v), 3))   # force of the particles on each triangle
+        self.triangle_torque = np.zeros((len(v), 3))  # their torque about reference_point
+        self.reference_point = np.zeros(3)
+        self.update_geometry()
+
+    @property
+    def ntri(self) -> int:
+        return self.vertices.shape[0]
+
+    def update_geometry(self) -> None:
+        e1 = self.vertices[:, 1] - self.vertices[:, 0]
+        e2 = self.vertices[:, 2] - self.vertices[:, 0]
+        cross = np.cross(e1, e2)
+        double_area = np.linalg.norm(cross, axis=1)
+        self.areas = 0.5 * double_area
+        self.normals = cross / np.maximum(double_area, 1e-300)[:, None]
+        self.centroids = self.vertices.mean(axis=1)
+
+    # -- placement (mesh/surface keywords, applied in the order given, as LIGGGHTS) ------
+    def scale(self, factor: float) -> None:
+        self.vertices *= factor
+        self.update_geometry()
+
+    def move(self, offset) -> None:
+        self.vertices += np.asarray(offset, dtype=np.float64)
+        self.update_geometry()
+
+    def rotate(self, axis, angle_deg: float, origin=(0.0, 0.0, 0.0)) -> None:
+        rot = rotation_matrix(axis, np.deg2rad(angle_deg))
+        o = np.asarray(origin, dtype=np.float64)
+        self.vertices[...] = (self.vertices - o) @ rot.T + o
+        self.update_geometry()
+
+    # -- velocity field ------------------------------------------------------------------
+    def velocity_field(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A, W) with v(p) = A + W × p for every point p of the surface now."""
+        A = self.surface_velocity - np.cross(self.surface_omega, self.surface_origin)
+        W = self.surface_omega.copy()
+        for motion in self.motions:
+            a, w = motion.velocity_field()
+            A = A + a
+            W = W + w
+        return A, W
+
+    def velocity_at(self, points) -> np.ndarray:
+        A, W = self.velocity_field()
+        return A + np.cross(W, np.asarray(points, dtype=np.float64))
+
+    def cell_data(self) -> dict:
+        """Per-triangle data for mesh dumps: geometry, and forces/stresses when tracked."""
+        data = {"normal": self.normals, "area": self.areas,
+                "velocity": self.velocity_at(self.centroids)}
+        if self.track_stress:
+            f = self.triangle_force
+            fn = np.einsum("ij,ij->i", f, self.normals)
+            area = np.maximum(self.areas, 1e-300)
+            data["force"] = f
+            data["pressure"] = fn / area
+            data["shear_stress"] = np.linalg.norm(f - fn[:, None] * self.normals, axis=1) / area
+        return data
+
+
+class MeshSurface(Fix):
+    """``fix ID group mesh/surface file F type T [scale s] [move dx dy dz] [rotate axis ax ay az
+    angle θ] [surface_vel vx vy vz] [surface_ang_vel origin x y z axis ax ay az omega w]``.
+    ``stress`` (``mesh/surface/stress``) makes walls record the force on every triangle, so
+    the total force and torque (``f_ID[1..6]``) and per-triangle stresses are available."""
+
+    def __init__(self, id: str, mesh: TriangleMesh, group: str = "all", *, stress: bool = False,
+                 reference_point=(0.0, 0.0, 0.0)):
+        super().__init__(id, group)
+        self.mesh = mesh
+        self.stress = bool(stress)
+        mesh.track_stress = self.stress
+        mesh.reference_point = np.asarray(reference_point, dtype=np.float64)
+
+    def fingerprint(self) -> list:
+        m = self.mesh
+        return [type(self).__name__, [m.material_type, m.ntri, self.stress,
+                                      m.surface_velocity.tolist(), m.surface_omega.tolist(),
+                                      float(np.sum(m.vertices))]]
+
+    def state_dict(self) -> dict:
+        return {"vertices": self.mesh.vertices.copy(),
+                "triangle_force": self.mesh.triangle_force.copy(),
+                "triangle_torque": self.mesh.triangle_torque.copy()}
+
+    def load_state(self, state: dict) -> None:
+        v = np.asarray(state["vertices"])
+        if v.shape != self.mesh.vertices.shape:
+            raise InputError(f"mesh {self.id}: the restart file holds {v.shape[0]} triangles, the "
+                             f"mesh file {self.mesh.ntri}", token=self.id)
+        self.mesh.vertices[...] = v
+        self.mesh.triangle_force[...] = state["triangle_force"]
+        self.mesh.triangle_torque[...] = state["triangle_torque"]
+        self.mesh.update_geometry()
+
+    # total force and torque of the particles on the mesh: f_ID[1..3] force, [4..6] torque
+    extensive = False
+
+    def compute_vector(self, sim) -> np.ndarray:
+        if not self.stress:
+            raise InputError(f"fix {self.id} is mesh/surface: use mesh/surface/stress for forces",
+                             token=self.id)
+        return np.concatenate([self.mesh.triangle_force.sum(axis=0),
+                               self.mesh.triangle_torque.sum(axis=0)])
