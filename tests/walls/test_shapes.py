@@ -138,7 +138,7 @@ def test_cone_frustum_area_and_hopper_normals():
 
 def test_disc_flip_and_transforms():
     d = shapes.disc(0.035, 0.15, 24, 3)
-    n, a = normals_and_areas(d)
+    n, _ = normals_and_areas(d)
     assert area(d) == pytest.approx(12 * 0.035 ** 2 * np.sin(2 * np.pi / 24), rel=1e-12)
     assert np.allclose(n, [0, 0, 1]) and np.all(d[..., 2] == 0.15)
     assert np.allclose(normals_and_areas(shapes.flip(d))[0], [0, 0, -1])

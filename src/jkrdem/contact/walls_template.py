@@ -149,7 +149,8 @@ def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tri
     One surface, one contact: a sphere over a shared edge or vertex of a flat mesh finds the same
     closest point on every triangle around it, and those are merged (face before edge before
     vertex, then lowest triangle index); an edge or vertex contact is also dropped when its point
-    lies on another touching triangle that is closer (a convex edge seen from the face side).
+    lies on another touching triangle whose own closest point differs: then the point is no local
+    minimum of the distance to the surface (a neighbour's face is closer).
     History lives in ``MAXC`` slots per particle (``slot_tri``: triangle index + 1, 0 empty); a
     contact that moves to a neighbouring triangle takes over the slot of the contact that ended,
     the one whose normal is closest to its own, so the tangential spring and the JKR neck carry
@@ -278,7 +279,9 @@ def _one_contact_per_point(p, ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nr
                 if kf[b] < kf[a] or (kf[b] == kf[a] and kt[b] < kt[a]):
                     keep[a] = False
                     break
-            elif (kf[a] > 0 and kd[b] < kd[a] - tol
+            # q_a on triangle b means b's own closest point is at least as close (up to rounding),
+            # so q_a is no local minimum of the distance to the surface: not a contact
+            elif (kf[a] > 0 and kd[b] <= kd[a] + tol
                   and _point_triangle_distance(kq[a, 0], kq[a, 1], kq[a, 2], tris[kt[b]]) <= tol):
                 keep[a] = False
                 break

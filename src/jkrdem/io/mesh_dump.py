@@ -64,7 +64,8 @@ STL_KEYWORDS = ("binary", "local", "ghost", "all", "region")
 
 def mesh_fixes(sim) -> dict:
     """The fixes that carry a triangle mesh, by ID, in definition order."""
-    return {fid: f for fid, f in sim.fixes.items() if hasattr(f, "mesh")}
+    return {fid: f for fid, f in sim.fixes.items()
+            if hasattr(getattr(f, "mesh", None), "vertices")}
 
 
 class MeshDump(Dump):

@@ -106,7 +106,8 @@ def _is_binary(data: bytes) -> bool:
 
 
 def _read_binary(path: Path, data: bytes) -> np.ndarray:
-    from stl import Mode, mesh as stl_mesh
+    from stl import Mode
+    from stl import mesh as stl_mesh
     try:
         m = stl_mesh.Mesh.from_file(str(path), calculate_normals=False, fh=io.BytesIO(data),
                                     mode=Mode.BINARY)
@@ -179,7 +180,8 @@ def write_stl(path: str | os.PathLike, triangles, *, name: str = "jkrdem",
 
 
 def _write_binary(path, t: np.ndarray, normals: np.ndarray, name: str, fsync: bool) -> None:
-    from stl import Mode, mesh as stl_mesh
+    from stl import Mode
+    from stl import mesh as stl_mesh
     data = np.zeros(t.shape[0], dtype=stl_mesh.Mesh.dtype)
     data["vectors"] = t
     data["normals"] = normals
