@@ -9,6 +9,7 @@ from ..walls.primitive import CYLINDERS, PLANES, CylinderWall, PlaneWall
 from .args import choice, expect, integer, number
 from .insert import INSERT_FIX_STYLES
 from .mesh import MESH_FIX_STYLES, wall_gran_mesh
+from .monitors import MONITOR_FIX_STYLES
 
 PROPERTY_KINDS = {"peratomtype": "peratomtype", "atomtype": "peratomtype",
                   "peratomtypepair": "peratomtypepair", "atomtypepair": "peratomtypepair",
@@ -116,6 +117,7 @@ FIX_STYLES = {
 }
 FIX_STYLES.update(INSERT_FIX_STYLES)
 FIX_STYLES.update(MESH_FIX_STYLES)
+FIX_STYLES.update(MONITOR_FIX_STYLES)
 
 
 def cmd_fix(runner, args):

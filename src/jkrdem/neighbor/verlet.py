@@ -48,9 +48,14 @@ class NeighborList:
     def n_pairs(self) -> int:
         return int(self.start[-1])
 
+    def force_rebuild(self) -> None:
+        """Rebuild at the next check whatever the displacements (particle sizes changed)."""
+        self._forced = True
+
     def needs_rebuild(self, state: ParticleState) -> bool:
         """Called once per step, after the drift."""
-        if state.layout_version != self._layout_built:
+        if state.layout_version != self._layout_built or getattr(self, "_forced", False):
+            self._forced = False
             return True   # rows were added, removed or reordered: indices are stale
         self._steps_since_build += 1
         if self._steps_since_build < self.delay or self._steps_since_build % self.every:

@@ -341,6 +341,12 @@ class Variables:
                 return self._vars[word[2:]]._formula.evaluate(self._resolve_atom, array=True)
             finally:
                 self._depth -= 1
+        if word.startswith("c_"):
+            from ..compute.base import column, get_compute, parse_reference
+            ref = parse_reference(word)
+            c = get_compute(self.sim, ref.name, word) if ref is not None else None
+            if c is not None and c.peratom_cols is not None:
+                return np.asarray(column(c.compute_peratom(self.sim), ref), dtype=np.float64)
         return self._resolve_scalar(word)
 
     # -- substitution ----------------------------------------------------------------------
