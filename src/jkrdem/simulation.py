@@ -82,6 +82,8 @@ class Simulation:
         self._resume = None          # what the forces were computed for (see _can_resume)
         # fix state read from a restart, handed to a fix declared again with the same ID and style
         self._restart_fix_state: dict[str, tuple[str, dict]] = {}
+        self._layout_seen = -1
+        self._report_pending = False
         self.coarse_graining = 1.0   # ``coarsegraining ℓ``: inserted radii and skin are scaled by ℓ
 
     # -- messages -------------------------------------------------------------------------
@@ -159,6 +161,53 @@ class Simulation:
         nl.every = nl.every if every is None else int(every)
         nl.delay = nl.delay if delay is None else int(delay)
         nl.check = nl.check if check is None else bool(check)
+
+    def set_coarse_graining(self, l: float, model_check: str = "error",
+                            adhesion_scaling: str = "linear") -> None:
+        """``coarsegraining ℓ [model_check error|warn|off] [adhesion_scaling linear|quadratic]``
+        (contact-models.md §8). Sets ``coarse_graining`` (the insertion commands multiply the
+        radii they insert by it), scales the neighbour skin by ℓ (relative to the previous ℓ, so
+        calling it again does not compound), and multiplies the JKR work of adhesion by ℓ in
+        every coefficient table (``adhesion_scaling quadratic``: by ℓ², which keeps the Bond
+        number F_c/mg). Hertz and Hooke need no change. Rolling friction, bonds and sjkr have no
+        known scaling: ``model_check`` error (default) refuses them, warn warns, off is silent.
+        Each scaling is stated in the log. May come before ``create_box``, as in LIGGGHTS."""
+        import math
+        try:
+            l = float(l)
+        except (TypeError, ValueError):
+            raise InputError(f"coarsegraining needs a number, got '{l}'", token=str(l),
+                             command="coarsegraining") from None
+        if not math.isfinite(l) or l <= 0.0:
+            raise InputError(f"coarsegraining factor must be a finite number > 0, got {l:g}",
+                             token=f"{l:g}", command="coarsegraining")
+        checks = ("error", "warn", "off")
+        if model_check not in checks:
+            raise unknown("model_check value", model_check, checks, command="coarsegraining")
+        powers = {"linear": 1, "quadratic": 2}
+        if adhesion_scaling not in powers:
+            raise unknown("adhesion_scaling value", adhesion_scaling, powers,
+                          command="coarsegraining")
+        old = self.coarse_graining
+        self.coarse_graining = l
+        skin_before = self.neighbor.skin
+        self.neighbor.skin = skin_before / old * l
+        m = self.materials
+        m.coarse_graining, m.adhesion_cg_power, m.cg_model_check = \
+            l, powers[adhesion_scaling], model_check
+        tag = f"coarsegraining {l:g}:"
+        self.log(f"{tag} radii of inserted particles x {l:g}")
+        self.log(f"{tag} neighbour skin {skin_before:g} -> {self.neighbor.skin:g} (x {l:g} "
+                 "of the skin given; a later 'neighbor' command is scaled too)")
+        if adhesion_scaling == "linear":
+            self.log(f"{tag} JKR work of adhesion w x {l:g}, so the pull-off force F_c = 1.5 pi "
+                     f"w R* grows as l^2 = {l * l:g} (Thakur, Ooi & Ahmadian 2016); "
+                     "'adhesion_scaling quadratic' keeps the Bond number instead (w x l^2)")
+        else:
+            self.log(f"{tag} JKR work of adhesion w x l^2 = {l * l:g}, so F_c grows as l^3 "
+                     "like the particle weight (the Bond number F_c/mg is kept)")
+        self.log(f"{tag} hertz and hooke contacts unchanged; rolling friction, cohesion bond "
+                 f"and sjkr have no known scaling (model_check {model_check})")
 
     def set_velocity(self, rows, v, *, add: bool = False) -> None:
         """``velocity GROUP set vx vy vz``: components given as None are left as they are."""
@@ -270,6 +319,8 @@ class Simulation:
                     for _ in range(steps):
                         self._advance()
                 report.end_of_run_checks(self)
+                for fix in list(self.fixes.values()):
+                    fix.end_of_run(self)
             for out in list(self.outputs.values()):
                 out.end_run(self)
             if steps:
@@ -330,14 +381,25 @@ class Simulation:
             self.pair.setup(self)
         for fix in self.fixes.values():
             fix.setup(self)
-        r_max = float(s.radius.max()) if s.n else 0.0
-        self.neighbor.reach = self.pair.reach(r_max) if self.pair is not None else 0.0
+        self._particles_changed()
         if not self._can_resume():
             self.neighbor.build(self.state, self.box)
             self._compute_forces(update=False)
+        self._report_pending = s.n == 0     # reported when insertion brings the first ones
         report.report_setup(self)
         for name in self.materials.unused():
             self.warn(f"material property '{name}' is defined but no model uses it")
+
+    def _particles_changed(self) -> None:
+        """Particles were added or removed (insertion) or the run starts: the neighbour reach
+        follows the largest radius, and the start-up report waits for the first particles."""
+        s = self.state
+        self._layout_seen = s.layout_version
+        r_max = float(s.radius.max()) if s.n else 0.0
+        self.neighbor.reach = self.pair.reach(r_max) if self.pair is not None else 0.0
+        if s.n and self._report_pending:
+            self._report_pending = False
+            report.report_setup(self)
 
     def _compute_forces(self, update: bool) -> None:
         s = self.state
@@ -358,6 +420,8 @@ class Simulation:
             fix.initial_integrate(self)
         for fix in self.fixes.values():
             fix.pre_exchange(self)
+        if self.state.layout_version != self._layout_seen:
+            self._particles_changed()
         if self.neighbor.needs_rebuild(self.state):
             self.neighbor.build(self.state, self.box)
         self._compute_forces(update=True)

@@ -9,23 +9,32 @@ Steps are numbered as LIGGGHTS' ``ntimestep`` during a step, i.e. ``sim.step + 1
 runs. Insertion happens in ``pre_exchange``, after the drift and before the neighbour check, so
 the new particles get forces on the step they appear.
 
-Placement: every particle still to place gets one random candidate per round, tried in order
-(largest first) against what is already there and what this step placed (overlap.py); failed
-ones get a new candidate next round, for at most ``maxattempt`` rounds (LIGGGHTS: a total budget
-of n·maxattempt tries, here the same budget split evenly per particle). Particles that found no
-room are not inserted (a warning, and the count in the run summary).
+Placement, as LIGGGHTS: particles are placed one after the other, largest first, each with up
+to ``maxattempt`` random candidates tried against what is already there and what this step
+placed (overlap.py) before the next particle's turn. The candidates are drawn in batches of 10
+per particle (vectorised), so a particle that needs more than 10 tries gets its next batch
+after the others had their first (LIGGGHTS shares a total budget of n·maxattempt tries; here
+each particle has its own maxattempt). Particles that found no room are not inserted (a
+warning, and the count in the run summary).
+
+Velocities: ``vel constant`` as given; ``vel uniform|gaussian mean fluct`` draws mean ± fluct
+(uniform) or mean + fluct·N(0,1) per particle and component from the fix's stream (LIGGGHTS
+honours the fluctuation only in insert/stream). Logging: LIGGGHTS prints a line per insertion
+step by default; here only with ``verbose yes``, and otherwise one summary line per run,
+``ID: inserted k particles in m insertion steps (total T of N)``.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..core.errors import InputError
+from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 from .distribution import ParticleDistributionDiscrete
 from .overlap import OverlapGrid
 from .templates import new_rng, rng_state, set_rng_state
 
 VEL_STYLES = ("constant", "uniform", "gaussian")
+_BATCH = 10     # candidates drawn per particle at once: a particle uses its tries before the next
 
 
 class InsertFix(Fix):
@@ -108,7 +117,6 @@ class InsertFix(Fix):
     def setup(self, sim) -> None:
         dist = sim.fixes.get(self.distribution)
         if not isinstance(dist, ParticleDistributionDiscrete):
-            from ..core.errors import unknown
             names = [k for k, f in sim.fixes.items() if isinstance(f, ParticleDistributionDiscrete)]
             raise unknown("distributiontemplate", self.distribution, names)
         dist.bind(sim)
@@ -118,6 +126,11 @@ class InsertFix(Fix):
                 raise InputError(f"{self.id}: 'start' step {self.start} is before the next step "
                                  f"{sim.step + 1}", token=str(self.start))
             self._next = self.start if self.start is not None else sim.step + 1
+        elif 0 < self._next < sim.step + 1:
+            # reset_timestep jumped past the next insertion step: insert at the next step
+            sim.warn(f"{self.id}: the step moved past its next insertion step {self._next}; "
+                     f"inserting at step {sim.step + 1} instead")
+            self._next = sim.step + 1
         self._every = self.insert_every if self.insert_every is not None else self._default_every(sim)
         self._prepare(sim)
         if self._run[0]:            # the previous run ended without an end_of_run call
@@ -152,6 +165,7 @@ class InsertFix(Fix):
         x = self._place(sim, r)
         ok = np.isfinite(x[:, 0])
         k = int(ok.sum())
+        mass = 0.0
         if k < n:
             self._missed += n - k
             sim.warn(f"{self.id}: {self.STYLE} could not place every particle without overlap "
@@ -175,8 +189,8 @@ class InsertFix(Fix):
                                          sim.pair.reach(float(s.radius.max())))
         if self.verbose:
             missed = f", {n - k} found no room" if k < n else ""
-            sim.log(f"{self.id}: step {step}: inserted {k} particles (mass {self._mass_inserted:.6g}"
-                    f" in all){missed}; total {self._ninserted}{self._target_text()}")
+            sim.log(f"{self.id}: step {step}: inserted {k} particles (mass {mass:.6g}){missed}; "
+                    f"total {self._ninserted}{self._target_text()}, mass {self._mass_inserted:.6g}")
         return k
 
     def _place(self, sim, r: np.ndarray) -> np.ndarray:
@@ -196,16 +210,20 @@ class InsertFix(Fix):
             grid = OverlapGrid(sim.box, lo - 2 * r_max, hi + 2 * r_max, r_max,
                                int(near.sum()) + n)
             grid.add(s.x[near], s.radius[near])
-        for _ in range(self.maxattempt):
-            cand = self._sample(sim, r[pending])
+        done = 0
+        while pending.size and done < self.maxattempt:
+            tries = min(_BATCH, self.maxattempt - done)
+            done += tries
+            m = pending.size
+            cand = self._sample(sim, np.repeat(r[pending], tries))
             if grid is not None:
-                acc = grid.place(cand, r[pending])
+                took = grid.place(cand, r[pending])
             else:
-                acc = np.isfinite(cand).all(axis=1)
-            x[pending[acc]] = cand[acc]
-            pending = pending[~acc]
-            if not pending.size:
-                break
+                ok = np.isfinite(cand).all(axis=1).reshape(m, tries)
+                took = np.where(ok.any(axis=1), ok.argmax(axis=1), -1)
+            hit = took >= 0
+            x[pending[hit]] = cand.reshape(m, tries, 3)[np.flatnonzero(hit), took[hit]]
+            pending = pending[~hit]
         return x
 
     def _velocities(self, k: int) -> np.ndarray:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.errors import InputError
+from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 from .templates import ParticleTemplateSphere, new_rng, rng_state, set_rng_state
 
@@ -46,7 +46,6 @@ class ParticleDistributionDiscrete(Fix):
     # -- binding to the template fixes --------------------------------------------------
     def bind(self, sim) -> None:
         """Find the template fixes and compute the number probabilities."""
-        from ..core.errors import unknown
         found = []
         for tid in self.templates:
             fix = sim.fixes.get(tid)

@@ -1,9 +1,9 @@
 """Overlap check for insertion (LIGGGHTS ``overlapcheck yes``), numba-compiled.
 
 A linked-cell grid holds the particles already near the insertion volume and every particle
-accepted so far. Candidates are tried in order; each one is accepted if it overlaps nothing in
-the grid (distance >= r_i + r_j; touching is allowed), and then joins the grid, so later
-candidates of the same batch see it. Cells are at least one largest diameter wide, so the 27
+accepted so far. Particles are tried in order, each with its batch of candidate centres in
+turn; a candidate is accepted if it overlaps nothing in the grid (distance >= r_i + r_j;
+touching is allowed), and then joins the grid, so later particles see it. Cells are at least one largest diameter wide, so the 27
 cells around a candidate hold every possible partner. Periodic axes span the whole box and use
 the minimum image.
 """
@@ -101,14 +101,18 @@ def _fill(x, r, xs, rs, count, head, nxt, lo, inv, ncell, periodic, length):
 
 
 @njit(cache=True)
-def _place(cand, rad, xs, rs, count, head, nxt, lo, inv, ncell, periodic, length, out):
-    for k in range(cand.shape[0]):
-        p = cand[k]
-        if not (np.isfinite(p[0]) and np.isfinite(p[1]) and np.isfinite(p[2])):
-            continue
-        if _free(p, rad[k], xs, rs, head, nxt, lo, inv, ncell, periodic, length):
-            _store(p, rad[k], xs, rs, count, head, nxt, lo, inv, ncell, periodic, length)
-            out[k] = True
+def _place(cand, rad, tries, xs, rs, count, head, nxt, lo, inv, ncell, periodic, length, out):
+    """Particle k has candidates cand[k*tries : (k+1)*tries], tried in order; the first free
+    one is taken (out[k] = its number, -1 if none) before particle k+1 is tried."""
+    for k in range(rad.shape[0]):
+        for t in range(tries):
+            p = cand[k * tries + t]
+            if not (np.isfinite(p[0]) and np.isfinite(p[1]) and np.isfinite(p[2])):
+                continue
+            if _free(p, rad[k], xs, rs, head, nxt, lo, inv, ncell, periodic, length):
+                _store(p, rad[k], xs, rs, count, head, nxt, lo, inv, ncell, periodic, length)
+                out[k] = t
+                break
 
 
 class OverlapGrid:
@@ -143,8 +147,11 @@ class OverlapGrid:
               *self._args())
 
     def place(self, cand: np.ndarray, rad: np.ndarray) -> np.ndarray:
-        """Try candidates in order; returns which were accepted (NaN rows never are)."""
-        out = np.zeros(cand.shape[0], dtype=np.bool_)
+        """``cand`` holds tries = len(cand) // len(rad) candidates per radius, particle after
+        particle; returns the number of the candidate each one took, -1 for none (NaN rows are
+        never taken)."""
+        out = np.full(rad.shape[0], -1, dtype=np.int64)
         _place(np.ascontiguousarray(cand, dtype=np.float64),
-               np.ascontiguousarray(rad, dtype=np.float64), *self._args(), out)
+               np.ascontiguousarray(rad, dtype=np.float64), cand.shape[0] // max(rad.shape[0], 1),
+               *self._args(), out)
         return out

@@ -53,6 +53,9 @@ class Fix:
     def end_of_step(self, sim) -> None:
         pass
 
+    def end_of_run(self, sim) -> None:
+        """After the last step of a run (summaries)."""
+
     def state_dict(self) -> dict:
         """State beyond the parameters, for restarts: {name: numpy array | JSON-able value}."""
         return {}

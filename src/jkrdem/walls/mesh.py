@@ -14,6 +14,12 @@ from ..core.errors import InputError
 from ..integrate.fixes import Fix
 
 
+def _cross(a, b) -> np.ndarray:
+    """3-vector cross product (np.cross costs ~10 µs per call, this is called every step)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
+
+
 def rotation_matrix(axis, angle_rad: float) -> np.ndarray:
     """Right-handed rotation by ``angle_rad`` about ``axis`` (Rodrigues)."""
     a = np.asarray(axis, dtype=np.float64)
@@ -50,6 +56,7 @@ class TriangleMesh:
         return self.vertices.shape[0]
 
     def update_geometry(self) -> None:
+        self.version = getattr(self, "version", 0) + 1    # walls re-gather the triangles
         e1 = self.vertices[:, 1] - self.vertices[:, 0]
         e2 = self.vertices[:, 2] - self.vertices[:, 0]
         cross = np.cross(e1, e2)
@@ -76,7 +83,7 @@ class TriangleMesh:
     # -- velocity field ------------------------------------------------------------------
     def velocity_field(self) -> tuple[np.ndarray, np.ndarray]:
         """(A, W) with v(p) = A + W × p for every point p of the surface now."""
-        A = self.surface_velocity - np.cross(self.surface_omega, self.surface_origin)
+        A = self.surface_velocity - _cross(self.surface_omega, self.surface_origin)
         W = self.surface_omega.copy()
         for motion in self.motions:
             a, w = motion.velocity_field()

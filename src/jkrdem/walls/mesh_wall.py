@@ -37,6 +37,8 @@ class MeshWall(Fix):
         self._built_for = None
         self._vertices_at_build = None
         self._cand = None
+        self._geometry_key = None
+        self._gathered = None
         self._force_tri = np.zeros((0, MAX_CONTACTS), dtype=np.int64)
 
     @property
@@ -68,20 +70,27 @@ class MeshWall(Fix):
         self._tri_type = np.concatenate([np.full(m.ntri, m.material_type, dtype=np.int64)
                                          for m in self._meshes])
         self._built_for = None
+        self._geometry_key = None
 
     def remove(self, sim) -> None:
         for what in ("tri", "hist", "normal"):
             sim.state.remove_field(self._field(what))
 
     def _geometry(self):
-        tris = (self._meshes[0].vertices if len(self._meshes) == 1
-                else np.concatenate([m.vertices for m in self._meshes]))
-        normals = np.concatenate([m.normals for m in self._meshes])
-        vel_a = np.concatenate([np.broadcast_to(m.velocity_field()[0], (m.ntri, 3))
-                                for m in self._meshes])
-        vel_w = np.concatenate([np.broadcast_to(m.velocity_field()[1], (m.ntri, 3))
-                                for m in self._meshes])
-        return np.ascontiguousarray(tris), normals, vel_a, vel_w
+        """Triangles, normals and per-triangle velocity fields of all meshes, gathered again
+        only when a mesh moved or its velocity changed."""
+        fields = [m.velocity_field() for m in self._meshes]
+        key = (tuple(m.version for m in self._meshes),
+               tuple(float(x) for a, w in fields for x in (*a, *w)))
+        if key != self._geometry_key:
+            self._geometry_key = key
+            ms = self._meshes
+            tris = ms[0].vertices if len(ms) == 1 else np.concatenate([m.vertices for m in ms])
+            self._gathered = (
+                np.ascontiguousarray(tris), np.concatenate([m.normals for m in ms]),
+                np.concatenate([np.broadcast_to(a, (m.ntri, 3)) for m, (a, _) in zip(ms, fields)]),
+                np.concatenate([np.broadcast_to(w, (m.ntri, 3)) for m, (_, w) in zip(ms, fields)]))
+        return self._gathered
 
     def _reach(self, sim) -> float:
         r_max = float(sim.state.radius.max()) if sim.state.n else 0.0

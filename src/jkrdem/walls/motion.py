@@ -12,7 +12,7 @@ import numpy as np
 
 from ..core.errors import InputError
 from ..integrate.fixes import Fix
-from .mesh import TriangleMesh, rotation_matrix
+from .mesh import TriangleMesh, _cross, rotation_matrix
 
 STYLES = ("linear", "rotate", "wiggle")
 
@@ -55,7 +55,7 @@ class MoveMesh(Fix):
             return self.velocity, np.zeros(3)
         if self.style == "rotate":
             w = self.omega * self.axis
-            return -np.cross(w, self.origin), w
+            return -_cross(w, self.origin), w
         return self.amplitude * self.omega * np.cos(self.omega * self._elapsed), np.zeros(3)
 
     def initial_integrate(self, sim) -> None:
