@@ -52,7 +52,8 @@ def test_insert_every_follows_extrude_length_and_duration_sets_the_slab():
     depth = sim.extract("x")[:, 2] - FACE_Z
     r = 0.0005
     assert sim.fixes["ins"].next_insertion == 301
-    assert depth.min() >= r and depth.max() <= 250 * DT * 1.0 - r
+    # with the overlap check the centres span r .. L + r behind the face (as LIGGGHTS)
+    assert depth.min() >= r and depth.max() <= 250 * DT * 1.0 + r
 
 
 def test_particles_start_in_the_slab_with_the_normal_velocity_then_leave_with_vel():
@@ -64,11 +65,11 @@ def test_particles_start_in_the_slab_with_the_normal_velocity_then_leave_with_ve
     sim.run(1)
     x, v = sim.extract("x"), sim.extract("v")
     depth = x[:, 2] - FACE_Z
-    assert np.all((depth >= r) & (depth <= L - r))
+    assert np.all((depth >= r) & (depth <= L + r))     # overlap check: r .. L + r (LIGGGHTS)
     assert np.all((x[:, :2] >= 0) & (x[:, :2] <= 0.02))
     assert np.array_equal(v, np.tile([0.0, 0.0, -1.0], (10, 1)))
     first = sim.extract("id")
-    sim.run(420)                             # the first packet is through, the second rides
+    sim.run(460)        # the first packet (centres up to L + r deep) is through, the second rides
     rows = np.isin(sim.extract("id"), first)
     x, v = sim.extract("x"), sim.extract("v")
     assert np.allclose(v[rows], [0.3, 0.0, -1.0]) and np.all(x[rows, 2] < FACE_Z)

@@ -4,7 +4,8 @@ particlerate R | massrate R insertion_face MESH extrude_length L | insert_every 
 
 The face (a planar triangle mesh, ``sim.fixes[MESH].mesh.vertices``) is extruded opposite to
 the insertion velocity v: its normal n is flipped so that v·n > 0, and particles are created in
-the slab behind it, at depth r + u·(L − 2r) (so whole spheres lie in the slab), at uniform
+the slab behind it, at depth r + u·L with the overlap check, r + u·(L − 2r) without (as
+LIGGGHTS), at uniform
 points of the face (with ``all_in yes`` at least r from the face's boundary edges). Give either
 ``extrude_length L`` — then insert_every = int(L / (|v·n|·Δt)), so each packet has moved on by
 the slab depth when the next one comes — or ``insert_every n`` (L = duration·Δt·|v·n|, duration
@@ -130,7 +131,11 @@ class InsertStream(RateInsert):
         p = face.sample(self._rng, r.shape[0])
         if self.all_in:
             p[face.edge_distance(p) < r] = np.nan
-        d = r + self._rng.random(r.shape[0]) * (depth - 2.0 * r)
+        # LIGGGHTS (fix_insert_stream.cpp generate_random): with the overlap check the centres
+        # span r .. L + r behind the face (the check keeps them off the previous batch, which
+        # has moved on by L); without it r .. L − r, so the batches cannot overlap
+        span = depth if self.overlapcheck else depth - 2.0 * r
+        d = r + self._rng.random(r.shape[0]) * span
         x = p - d[:, None] * face.normal
         x[outside_box(x, sim.box)] = np.nan
         return x
