@@ -4,7 +4,9 @@
 must exit 2 with exactly one line on stderr, ``<file>:<LINE>: ...`` containing SUBSTRING, and
 no traceback. ``scripts_corpus/valid/*.in``: LIGGGHTS-tutorial-style scripts that must run
 (exit 0); each ``# expect-log: TEXT`` line names a line its log file must contain, each
-``# expect-file: PATH`` a file the run must write (relative to its working directory).
+``# expect-file: PATH`` a file the run must write (relative to its working directory). The
+mesh files of ``valid/meshes/`` (written by its make_meshes.py) are copied beside each run, as
+LIGGGHTS scripts read them relative to the working directory.
 
 All scripts of one corpus run in one ``python -m jkrdem``-like process (a driver calling
 ``jkrdem.cli.main`` per script, each in its own working directory, stderr captured per script),
@@ -86,9 +88,11 @@ def malformed_results(tmp_path_factory):
 def valid_results(tmp_path_factory):
     base = tmp_path_factory.mktemp("valid")
     jobs = []
+    meshes = CORPUS / "valid" / "meshes"      # STL files the mesh scripts read (cwd-relative)
     for path in VALID:
         work = base / path.stem
         work.mkdir()
+        shutil.copytree(meshes, work / "meshes")
         jobs.append([path.name, str(work), ["run", str(path), "--quiet"]])
     return run_driver(jobs, base)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from numba import njit
 
 from ..contact.compose import compose_model
 from ..contact.history import HIST_LEN
@@ -136,22 +137,38 @@ class MeshWall(Fix):
     def _triangle_loads(self) -> None:
         """Force of the particles on each triangle (minus the force on the particle) and its
         torque about the mesh's reference point, from this step's contacts."""
-        hit = self._force_tri > 0
-        tri = self._force_tri[hit] - 1
-        force = -self._force[hit]
-        point = self._point[hit]
+        ntri = self._tri_type.shape[0]
+        refs = np.concatenate([np.broadcast_to(m.reference_point, (m.ntri, 3))
+                               for m in self._meshes])
+        force, torque = np.zeros((ntri, 3)), np.zeros((ntri, 3))
+        _accumulate_loads(self._force_tri, self._force, self._point, refs, force, torque)
         offset = 0
         for m in self._meshes:
-            sel = (tri >= offset) & (tri < offset + m.ntri)
-            m.triangle_force[:] = 0.0
-            m.triangle_torque[:] = 0.0
-            if m.track_stress and sel.any():
-                local = tri[sel] - offset
-                np.add.at(m.triangle_force, local, force[sel])
-                np.add.at(m.triangle_torque, local,
-                          np.cross(point[sel] - m.reference_point, force[sel]))
+            if m.track_stress:
+                m.triangle_force[:] = force[offset:offset + m.ntri]
+                m.triangle_torque[:] = torque[offset:offset + m.ntri]
             offset += m.ntri
 
     def contact_count(self) -> int:
         """Particle–triangle contacts at the last force evaluation."""
         return int(np.count_nonzero(self._force_tri))
+
+
+@njit(cache=True)
+def _accumulate_loads(force_tri, force, point, refs, tri_force, tri_torque):
+    """Serial scatter of the contact forces onto their triangles (few contacts, no races)."""
+    for i in range(force_tri.shape[0]):
+        for s in range(force_tri.shape[1]):
+            t = force_tri[i, s] - 1
+            if t < 0:
+                break      # slots are filled from the front
+            fx, fy, fz = -force[i, s, 0], -force[i, s, 1], -force[i, s, 2]
+            ax = point[i, s, 0] - refs[t, 0]
+            ay = point[i, s, 1] - refs[t, 1]
+            az = point[i, s, 2] - refs[t, 2]
+            tri_force[t, 0] += fx
+            tri_force[t, 1] += fy
+            tri_force[t, 2] += fz
+            tri_torque[t, 0] += ay * fz - az * fy
+            tri_torque[t, 1] += az * fx - ax * fz
+            tri_torque[t, 2] += ax * fy - ay * fx
