@@ -13,9 +13,9 @@ Placement, as LIGGGHTS: particles are placed one after the other, largest first,
 to ``maxattempt`` random candidates tried against what is already there and what this step
 placed (overlap.py) before the next particle's turn. The candidates are drawn in batches of 10
 per particle (vectorised), so a particle that needs more than 10 tries gets its next batch
-after the others had their first (LIGGGHTS shares a total budget of n·maxattempt tries; here
-each particle has its own maxattempt). Particles that found no room are not inserted (a
-warning, and the count in the run summary).
+after the others had their first. As in LIGGGHTS the step has one budget of n·maxattempt tries
+shared by its n particles. Particles that found no room are not inserted (a warning, and the
+count in the run summary).
 
 Velocities: ``vel constant`` as given; ``vel uniform|gaussian mean fluct`` draws mean ± fluct
 (uniform) or mean + fluct·N(0,1) per particle and component from the fix's stream (LIGGGHTS
@@ -210,11 +210,14 @@ class InsertFix(Fix):
             grid = OverlapGrid(sim.box, lo - 2 * r_max, hi + 2 * r_max, r_max,
                                int(near.sum()) + n)
             grid.add(s.x[near], s.radius[near])
-        done = 0
-        while pending.size and done < self.maxattempt:
-            tries = min(_BATCH, self.maxattempt - done)
-            done += tries
+        # one budget of n·maxattempt tries for the whole step, as LIGGGHTS: a particle that is
+        # hard to place may use the tries the easy ones did not need
+        budget = n * self.maxattempt
+        spent = 0
+        while pending.size and spent < budget:
             m = pending.size
+            tries = max(1, min(_BATCH, (budget - spent) // m))
+            spent += m * tries
             cand = self._sample(sim, np.repeat(r[pending], tries))
             if grid is not None:
                 took = grid.place(cand, r[pending])
