@@ -350,7 +350,7 @@ class Simulation:
             self.units.name, self.box.lo.tolist(), self.box.hi.tolist(), list(self.box.boundary),
             self.ntypes, self.pair.model.describe() if self.pair else None, mat,
             self.materials.soft_particles, [f.fingerprint() for f in self.fixes.values()],
-            self.neighbor.skin, self.dt], default=_plain)
+            self.neighbor.skin, self.dt, self.coarse_graining], default=_plain)
 
     def _particle_snapshot(self) -> tuple:
         s = self.state

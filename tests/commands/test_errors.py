@@ -33,7 +33,8 @@ def test_unknown_command_suggests_the_right_one():
 
 def test_unknown_fix_style():
     text = failing(BOX, "fix integr all nve/spher")
-    assert text.startswith("fix: unknown fix style 'nve/spher'; allowed: gravity, move, nve/sphere,")
+    assert text.startswith("fix: unknown fix style 'nve/spher'; allowed: adapt, check/timestep/gran, gravity,")
+    assert " nve/sphere, " in text
     assert text.endswith("did you mean nve/sphere?")
 
 
@@ -138,7 +139,9 @@ def test_location_prefix():
     ([], "neighbor 0.001 nsq", "unknown neighbor style 'nsq'"),
     ([], "soft_particles maybe", "unknown soft_particles setting 'maybe'"),
     (BOX, "fix w all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad",
-     "mesh walls are not available yet in this version"),
+     "unknown mesh for wall w 'cad'"),
+    (BOX, "fix w all wall/gran model hertz tangential history mesh n_meshes 2 meshes cad",
+     "n_meshes 2 but 1 mesh IDs follow 'meshes'"),
     (BOX, "fix w all wall/gran model hertz tangential history primitive zplane 0.0",
      "primitive wall needs 'type T'"),
     (BOX, "fix w all wall/gran model hertz tangential history primitive type 1 zplan 0.0",

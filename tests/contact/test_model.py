@@ -118,14 +118,6 @@ def test_unknown_tangential_model():
     assert err.token == "histroy" and "did you mean history" in text
 
 
-@pytest.mark.parametrize("kind, name", [
-    ("cohesion", "bond"), ("cohesion", "sjkr"), ("cohesion", "sjkr2"),
-    ("rolling_friction", "cdt"), ("rolling_friction", "epsd2")])
-def test_later_models_not_available_yet(kind, name):
-    err, text = err_text(f"model hertz {kind} {name}")
-    assert err.token == name and "not available yet in this version of jkrdem" in text
-
-
 def test_unknown_other_model_types():
     err, text = err_text("model hertz cohesion sjrk")
     assert err.token == "sjrk" and "unknown cohesion model 'sjrk'" in text
@@ -186,7 +178,6 @@ def test_disable_normal_when_bonded():
     assert parse_model("model jkr disableNormalWhenBonded off") == parse_model("model jkr")
     err, text = err_text("model hertz disableNormalWhenBonded on")
     assert err.token == "disableNormalWhenBonded" and "cohesion bond" in text
-    assert "not available yet" in text
 
 
 def test_bad_value_lists_allowed():

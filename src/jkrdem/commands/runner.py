@@ -20,6 +20,7 @@ COMMANDS = {
     "create_box": setup.cmd_create_box,
     "neighbor": setup.cmd_neighbor,
     "soft_particles": setup.cmd_soft_particles,
+    "coarsegraining": setup.cmd_coarsegraining,
     "timestep": setup.cmd_timestep,
     "run": setup.cmd_run,
     "create_atoms": particles.cmd_create_atoms,

@@ -11,7 +11,28 @@ _UNBOUNDED = ("INF", "-INF", "EDGE")
 
 def cmd_units(runner, args):
     expect(args, 1, "units si|cgs")
-    runner.sim.set_units(args[0])
+    sim = runner.sim
+    cg = sim.coarse_graining
+    m = sim.materials
+    kept = (m.cg_model_check, "quadratic" if m.adhesion_cg_power == 2 else "linear")
+    sim.set_units(args[0])
+    if cg != 1.0:
+        # set_units starts new materials and a new list with the unit system's default skin:
+        # a coarsegraining given before 'units' applies to those again
+        sim.coarse_graining = 1.0
+        sim.set_coarse_graining(cg, *kept)
+
+
+def cmd_coarsegraining(runner, args):
+    """``coarsegraining l [model_check error|warn|off] [adhesion_scaling linear|quadratic]``
+    (contact-models.md §8), anywhere before the run (LIGGGHTS puts it before create_box)."""
+    usage = "coarsegraining l [model_check error|warn|off] [adhesion_scaling linear|quadratic]"
+    expect(args, (1, 5), usage)
+    factor = number(args[0], "the coarse-graining factor l (a number > 0)")
+    opts = dict(keyword_pairs(args[1:], ("model_check", "adhesion_scaling"),
+                              "coarsegraining keyword"))
+    runner.sim.set_coarse_graining(factor, opts.get("model_check", "error"),
+                                   opts.get("adhesion_scaling", "linear"))
 
 
 def cmd_atom_style(runner, args):
@@ -172,7 +193,11 @@ def cmd_neighbor(runner, args):
     expect(args, 2, "neighbor skin bin")
     skin = number(args[0], "the neighbour skin distance")
     choice(args[1], ("bin",), "neighbor style")
-    runner.sim.set_neighbor(skin)
+    cg = runner.sim.coarse_graining
+    if cg != 1.0 and skin >= 0:
+        # coarse-graining scales the skin (spec §8), whether it came before or after this line
+        runner.sim.log(f"neighbor: skin {skin:g} x coarsegraining {cg:g} = {skin * cg:g}")
+    runner.sim.set_neighbor(skin * cg)
 
 
 def cmd_soft_particles(runner, args):

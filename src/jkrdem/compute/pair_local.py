@@ -14,11 +14,13 @@ contactArea        π a² of the contact radius a (1)
 delta              overlap δ = r1 + r2 − |x1 − x2|; negative while held in the JKR neck (1)
 contactRadius      contact radius a (1, jkrdem)
 neck               1 if the contact is held in the JKR neck (δ < 0), else 0 (1, jkrdem)
+bond               1 if the pair holds an intact bond (cohesion bond), else 0 (1, jkrdem)
 =================  ====================================================================
 
 No keyword: ``pos vel id force`` (the LIGGGHTS default without the torque). Rows are ordered
 by (id1, id2) with id1 < id2 — the force is the one on the lower id — and only contacts with
-both particles in the group appear.
+both particles in the group appear. With ``cohesion bond`` a bonded pair appears also while its
+spheres are apart (δ < 0, neck 0, bond 1); its force then is the bond's.
 """
 from __future__ import annotations
 
@@ -28,20 +30,21 @@ from ..core.errors import InputError, unknown
 from .base import Compute
 
 KEYWORDS = {"pos": 6, "vel": 6, "id": 3, "force": 3, "force_normal": 3, "force_tangential": 3,
-            "contactArea": 1, "delta": 1, "contactRadius": 1, "neck": 1}
+            "contactArea": 1, "delta": 1, "contactRadius": 1, "neck": 1, "bond": 1}
 _NOT_AVAILABLE = ("torque", "torque_normal", "torque_tangential", "history", "heatFlux",
                   "heatFluxContact")
 DEFAULT = ("pos", "vel", "id", "force")
 
 _EMPTY = {"id1": np.zeros(0, np.int64), "id2": np.zeros(0, np.int64), "x1": np.zeros((0, 3)),
           "x2": np.zeros((0, 3)), "fn": np.zeros((0, 3)), "ft": np.zeros((0, 3)),
-          "delta": np.zeros(0), "contact_radius": np.zeros(0), "neck": np.zeros(0, bool)}
+          "delta": np.zeros(0), "contact_radius": np.zeros(0), "neck": np.zeros(0, bool),
+          "bond": np.zeros(0, bool)}
 
 
 def contact_table(sim, group: str = "all") -> dict:
     """Every contact now with both particles in ``group``, oriented id1 < id2 (forces on id1,
     x1 the in-box centre of id1, x2 = x1 − (vector from 2 to 1)), ordered by (id1, id2).
-    Keys: id1 id2 x1 x2 v1 v2 fn ft delta contact_radius neck periodic."""
+    Keys: id1 id2 x1 x2 v1 v2 fn ft delta contact_radius neck bond periodic."""
     s = sim.state
     if sim.pair is None or s.n == 0 or sim.pair.kernels is None:
         t = {k: v.copy() for k, v in _EMPTY.items()}
@@ -60,6 +63,7 @@ def contact_table(sim, group: str = "all") -> dict:
     delta = np.asarray(t["delta"])[keep]
     a = np.asarray(t["contact_radius"])[keep]
     neck = np.asarray(t["neck"])[keep].astype(bool)
+    bond = np.asarray(t.get("bond", np.zeros(keep.size, bool)))[keep].astype(bool)
     swap = id1 > id2
     d = x1 - x2                                   # from 2 to 1
     lo = np.where(swap, id2, id1)
@@ -75,7 +79,7 @@ def contact_table(sim, group: str = "all") -> dict:
     order = np.lexsort((hi, lo))
     out = {"id1": lo, "id2": hi, "x1": x1n, "x2": x2n, "v1": s.v[rows1], "v2": s.v[rows2],
            "fn": fn, "ft": ft, "delta": delta, "contact_radius": a, "neck": neck,
-           "periodic": periodic}
+           "bond": bond, "periodic": periodic}
     return {k: np.ascontiguousarray(v[order]) for k, v in out.items()}
 
 
@@ -100,7 +104,7 @@ class PairGranLocal(Compute):
         self.local_cols = sum(KEYWORDS[k] for k in self.keywords)
         self.labels = self._labels()
         self.local_int_cols = frozenset(k + 1 for k, n in enumerate(self.labels)
-                                        if n in ("id1", "id2", "periodic", "neck"))
+                                        if n in ("id1", "id2", "periodic", "neck", "bond"))
 
     def _labels(self) -> list[str]:
         names = {"pos": ["x1", "y1", "z1", "x2", "y2", "z2"],
@@ -108,7 +112,8 @@ class PairGranLocal(Compute):
                  "id": ["id1", "id2", "periodic"],
                  "force": ["fx", "fy", "fz"], "force_normal": ["fnx", "fny", "fnz"],
                  "force_tangential": ["ftx", "fty", "ftz"], "contactArea": ["contactArea"],
-                 "delta": ["delta"], "contactRadius": ["contactRadius"], "neck": ["neck"]}
+                 "delta": ["delta"], "contactRadius": ["contactRadius"], "neck": ["neck"],
+                 "bond": ["bond"]}
         return [n for k in self.keywords for n in names[k]]
 
     def table(self, sim) -> dict:
@@ -139,6 +144,8 @@ class PairGranLocal(Compute):
                 parts.append(t["contact_radius"][:, None])
             elif k == "neck":
                 parts.append(t["neck"][:, None])
+            elif k == "bond":
+                parts.append(t["bond"][:, None])
         out = np.hstack([np.asarray(p, dtype=np.float64) for p in parts])   # all (m, k)
         assert out.shape == (m, self.local_cols)
         return out

@@ -1,33 +1,52 @@
-"""Template of the contact kernels. ``compose.py`` replaces the two import lines marked
+"""Template of the contact kernels. ``compose.py`` replaces the four import lines marked
 below with the chosen sub-models and writes the result as its own module, so numba's
 on-disk cache (which keys on a function's source file) holds one kernel per model
-combination. Imported as it stands, this file is the hertz + history combination.
+combination. Imported as it stands, this file is the hertz + history combination (no rolling
+friction, no cohesion model).
 
 One time step's contact work for particle pairs: a half neighbour list in CSR form
 (``nl_start``, ``nl_j``) with a periodic-image code per entry; each chunk of particles
 accumulates into its own force buffer so the parallel loop has no write races.
+
+``ROLLING``, ``SPRING``, ``COHESION`` and ``BOND`` are compile-time constants of the chosen
+sub-models: the branches they guard vanish from a kernel that does not need them, so the
+plain models run the code (and touch the history columns) they ran before those existed.
 """
 import math
 
 import numpy as np
 from numba import njit, prange
 
-from jkrdem.contact.coefficients import MU
-from jkrdem.contact.history import ACTIVE, RADIUS, XI0, XI1, XI2
+from jkrdem.contact.coefficients import DISABLE_N, DISABLE_T, MU, TANG_REDUCE
+from jkrdem.contact.history import (ACTIVE, BOND as BOND_COL, CONTACT_END, MR0, MR1, MR2, RADIUS,
+                                    SUPPRESS, XI0, XI1, XI2)
 
 # --- sub-models (replaced by the composer) ---
-from jkrdem.contact.normal.hertz import contact_radius, force, tangential_coefficients, touching  # NORMAL
+from jkrdem.contact.normal.hertz import contact_radius, force, spring_force, tangential_coefficients, touching  # NORMAL
 from jkrdem.contact.tangential.history import force as tangential_force  # TANGENTIAL
+from jkrdem.contact.rolling.off import ROLLING, SPRING, torque as rolling_torque  # ROLLING
+from jkrdem.contact.cohesion.off import BOND, COHESION, bond as bond_force, force as cohesion_force  # COHESION
 # --- end of sub-models ---
 
 
 @njit(cache=True, inline="always")
 def _contact(dx0, dx1, dx2, rsq, ri, rj, mi, mj, vi0, vi1, vi2, vj0, vj1, vj2,
-             wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update):
-    """One particle pair: effective radius and mass, then ``_contact_core``."""
+             wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update, create):
+    """One particle pair: effective radius and mass, the pair's bond (``cohesion bond``; it
+    goes first, so the contact law sees this step's bond state), then ``_contact_core``.
+    ``create``: bonds may form in this step."""
     radsum = ri + rj
     R = ri * rj / radsum
     m = mi * mj / (mi + mj)
+    if BOND:
+        b = bond_force(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2,
+                       wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update, create)
+        res = _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1,
+                            vj2, wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update)
+        if not b[0]:
+            return res
+        return (True, res[1] + b[1], res[2] + b[2], res[3] + b[3], res[4] + b[4],
+                res[5] + b[5], res[6] + b[6], res[7] + b[7], res[8] + b[8], res[9] + b[9])
     return _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
                          wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update)
 
@@ -36,7 +55,14 @@ def _contact(dx0, dx1, dx2, rsq, ri, rj, mi, mj, vi0, vi1, vi2, vj0, vj1, vj2,
 def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
                   wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update):
     """Force and torques of one contact with effective radius R and mass m given (walls pass
-    R* = r_i, m* = m_i); updates the history row ``h`` in place when ``update``.
+    R* = r_i, m* = m_i, r_j = 0); updates the history row ``h`` in place when ``update``.
+
+    Normal model, then the sjkr cohesion (spec §7), the tangential model (spec §5) and rolling
+    friction (spec §6, relative spin ω_i − ω_j with its normal part removed; walls pass ω_j = 0).
+    With a bond model, ``disableNormalWhenBonded`` / ``disableTangentialWhenBonded`` drop the
+    normal / tangential force while the pair holds an intact bond (and the normal force until
+    a contact that a bond left when it broke has ended); as in LIGGGHTS-INL the dropped normal
+    force is still the one friction and rolling see.
 
     Returns (touching, F_i (3), τ_i (3), τ_j (3)); the partner gets F_j = −F_i.
     """
@@ -46,7 +72,9 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     zero = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if not touching(delta, R, c, was):
         if was and update:
-            h[:] = 0.0
+            # the contact block only: a bond outlives the contact (history.py)
+            for col in range(min(CONTACT_END, h.shape[0])):
+                h[col] = 0.0
         return zero
     rinv = 1.0 / r
     n0, n1, n2 = dx0 * rinv, dx1 * rinv, dx2 * rinv
@@ -65,9 +93,20 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
 
     a = contact_radius(delta, R, c, h[RADIUS])
     fn, fn_c = force(delta, vn, a, R, m, c)
+    if COHESION:
+        f_coh = cohesion_force(delta, r, ri, rj, R, c)
+        fn += f_coh
+        if c[TANG_REDUCE] != 0.0:
+            fn_c += f_coh
     kt, gamma_t = tangential_coefficients(delta, a, R, m, c)
     ft0, ft1, ft2, xi0, xi1, xi2 = tangential_force(
         h[XI0], h[XI1], h[XI2], vt0, vt1, vt2, n0, n1, n2, kt, gamma_t, c[MU], fn_c, dt, update)
+    if BOND:
+        bonded = h[BOND_COL] != 0.0
+        if c[DISABLE_N] != 0.0 and (bonded or h[SUPPRESS] != 0.0):
+            fn = 0.0
+        if c[DISABLE_T] != 0.0 and bonded:
+            ft0 = ft1 = ft2 = 0.0
     if update:
         h[XI0], h[XI1], h[XI2] = xi0, xi1, xi2
         h[ACTIVE] = 1.0
@@ -76,14 +115,26 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     cx = n1 * ft2 - n2 * ft1
     cy = n2 * ft0 - n0 * ft2
     cz = n0 * ft1 - n1 * ft0
-    return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2,
-            -li * cx, -li * cy, -li * cz, -lj * cx, -lj * cy, -lj * cz)
+    ti0, ti1, ti2 = -li * cx, -li * cy, -li * cz
+    tj0, tj1, tj2 = -lj * cx, -lj * cy, -lj * cz
+    if ROLLING:
+        o0, o1, o2 = wi0 - wj0, wi1 - wj1, wi2 - wj2
+        on = o0 * n0 + o1 * n1 + o2 * n2
+        tr0, tr1, tr2, mr0, mr1, mr2 = rolling_torque(
+            h[MR0], h[MR1], h[MR2], o0 - on * n0, o1 - on * n1, o2 - on * n2, n0, n1, n2,
+            spring_force(delta, a, R, m, c), fn_c, kt, R, c, dt, update)
+        if SPRING and update:
+            h[MR0], h[MR1], h[MR2] = mr0, mr1, mr2
+        ti0, ti1, ti2 = ti0 + tr0, ti1 + tr1, ti2 + tr2
+        tj0, tj1, tj2 = tj0 - tr0, tj1 - tr1, tj2 - tr2
+    return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, ti0, ti1, ti2, tj0, tj1, tj2)
 
 
 @njit(cache=True, parallel=True)
 def pair_forces(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
-                hist, coef, dt, update, fbuf, tbuf):
-    """Accumulate pair forces/torques into per-chunk buffers fbuf/tbuf[chunk, i, 3]."""
+                hist, coef, dt, update, create, fbuf, tbuf):
+    """Accumulate pair forces/torques into per-chunk buffers fbuf/tbuf[chunk, i, 3].
+    ``create``: bonds may form in this step (``cohesion bond``; ignored otherwise)."""
     n = x.shape[0]
     nchunks = fbuf.shape[0]
     for ch in prange(nchunks):
@@ -106,12 +157,15 @@ def pair_forces(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shif
                 radsum = ri + rj
                 h = hist[k]
                 if rsq >= radsum * radsum and h[ACTIVE] == 0.0:
-                    continue  # apart and never in contact: the common case, decided cheaply
+                    # apart and not in contact: the common case, decided cheaply; with bonds
+                    # only a bonded pair, or one that may bond now, goes on
+                    if not BOND or (h[BOND_COL] == 0.0 and not create):
+                        continue
                 c = coef[ti, ptype[j] - 1]
                 res = _contact(dx0, dx1, dx2, rsq, ri, rj, mass[i], mass[j],
                                v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
                                omega[i, 0], omega[i, 1], omega[i, 2],
-                               omega[j, 0], omega[j, 1], omega[j, 2], h, c, dt, update)
+                               omega[j, 0], omega[j, 1], omega[j, 2], h, c, dt, update, create)
                 if not res[0]:
                     continue
                 f[i, 0] += res[1]
@@ -131,10 +185,12 @@ def pair_forces(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shif
 @njit(cache=True)
 def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts, hist,
                   coef, dt):
-    """Per-contact table for output (force chains): every pair in contact now, with its row i,
-    row j, normal force F_n·n and tangential force F_t on i, overlap δ and contact radius a.
-    Evaluates the same contact law as ``pair_forces`` on a copy of the history (nothing is
-    updated). Returns (i, j, list entry, fn (k,3), ft (k,3), delta, a)."""
+    """Per-contact table for output (force chains): every pair in contact or bonded now, with
+    its row i, row j, normal force F_n·n and tangential force F_t on i, overlap δ, contact radius
+    a, whether the normal model holds a contact (a bonded pair may be apart) and the bond state
+    (1 intact). Evaluates the same contact law as ``pair_forces`` on a copy of the history
+    (nothing is updated, no bond forms). Returns (i, j, list entry, fn (k,3), ft (k,3), delta, a,
+    in_contact, bond)."""
     m = nl_j.shape[0]
     out_i = np.empty(m, dtype=np.int64)
     out_j = np.empty(m, dtype=np.int64)
@@ -143,6 +199,8 @@ def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, sh
     ft_out = np.empty((m, 3))
     delta_out = np.empty(m)
     a_out = np.empty(m)
+    touch_out = np.empty(m, dtype=np.bool_)
+    bond_out = np.zeros(m)
     h = np.empty(hist.shape[1])
     k_out = 0
     for i in range(x.shape[0]):
@@ -155,13 +213,14 @@ def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, sh
             rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
             radsum = radius[i] + radius[j]
             if rsq >= radsum * radsum and hist[k, ACTIVE] == 0.0:
-                continue
+                if not BOND or hist[k, BOND_COL] == 0.0:
+                    continue
             h[:] = hist[k]
             res = _contact(dx0, dx1, dx2, rsq, radius[i], radius[j], mass[i], mass[j],
                            v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
                            omega[i, 0], omega[i, 1], omega[i, 2],
                            omega[j, 0], omega[j, 1], omega[j, 2], h, coef[ptype[i] - 1, ptype[j] - 1],
-                           dt, False)
+                           dt, False, False)
             if not res[0]:
                 continue
             r = math.sqrt(rsq)
@@ -180,6 +239,9 @@ def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, sh
             if a == 0.0 and radsum > r:
                 a = math.sqrt(radius[i] * radius[j] / radsum * (radsum - r))
             a_out[k_out] = a
+            touch_out[k_out] = hist[k, ACTIVE] != 0.0 or radsum > r
+            if BOND:
+                bond_out[k_out] = hist[k, BOND_COL]
             k_out += 1
     return (out_i[:k_out], out_j[:k_out], out_k[:k_out], fn_out[:k_out], ft_out[:k_out],
-            delta_out[:k_out], a_out[:k_out])
+            delta_out[:k_out], a_out[:k_out], touch_out[:k_out], bond_out[:k_out])

@@ -6,9 +6,11 @@ import numba
 import numpy as np
 
 from ..integrate.kernels import reduce_buffers
+from ..neighbor.carry import fit_history
 from .compose import compose_model
+from .history import BOND, row_length
 from .model import ContactModel, parse_model
-from .table import build_table, max_reach
+from .table import build_table, coarse_graining_issues, max_reach
 
 
 class PairInteraction:
@@ -18,42 +20,80 @@ class PairInteraction:
         self.kernels = None
         self._fbuf = np.zeros((1, 0, 3))
         self._tbuf = np.zeros((1, 0, 3))
+        self._r_min: float | None = None
+        self._ts_create: int | None = None      # tsCreateBond (cohesion bond)
 
     def setup(self, sim) -> None:
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
         self.kernels = compose_model(self.model)
+        # the list's rows get exactly the history columns this model's kernel uses
+        fit_history(sim.neighbor, row_length(self.model))
+        s = sim.state
+        self._r_min = float(s.radius.min()) if s.n else None
+        self._warn_coarse_graining(sim)
+        if self.model.cohesion == "bond" and not self.model.create_bond_always:
+            self._ts_create = round(sim.materials.scalar("tsCreateBond"))
+            nl = sim.neighbor
+            if self._ts_create <= sim.step and not np.any(nl.hist[:, BOND] != 0.0):
+                sim.warn(f"cohesion bond: tsCreateBond {self._ts_create} is not after the "
+                         f"current step {sim.step}, so no bond will be created (bonds form in "
+                         "the step numbered tsCreateBond; or use createBondAlways on)")
+
+    def _warn_coarse_graining(self, sim) -> None:
+        """``coarsegraining ... model_check warn``: one warning per model part without a known
+        scaling, for the pair model and every wall model (``error`` refuses them in the
+        coefficient table, ``off`` says nothing)."""
+        m = sim.materials
+        if m.coarse_graining == 1.0 or m.cg_model_check != "warn":
+            return
+        models = [self.model] + [f.model for f in sim.fixes.values()
+                                 if isinstance(getattr(f, "model", None), ContactModel)]
+        for model in models:
+            for issue in coarse_graining_issues(model):
+                sim.warn(f"coarsegraining {m.coarse_graining:g}: {issue} has no known "
+                         "coarse-graining scaling; it runs unscaled (model_check warn)")
 
     def reach(self, r_max: float) -> float:
-        return max_reach(self.model, self.coef, r_max)
+        return max_reach(self.model, self.coef, r_max, self._r_min)
+
+    def bonds_may_form(self, sim) -> bool:
+        """Whether bonds are created in the step now being computed: every step with
+        ``createBondAlways on``, else the step numbered ``tsCreateBond`` (LAMMPS counts the step
+        being computed as step + 1, and so does the ``run`` that ends on it)."""
+        if self.model.cohesion != "bond":
+            return False
+        return self.model.create_bond_always or sim.step + 1 == self._ts_create
 
     def contact_table(self, sim) -> dict:
         """Every contact now (for output): particle ids and positions of both partners (the
         second one in the image next to the first), normal and tangential force on the first,
-        overlap δ, contact radius a, and whether it is held in the JKR neck (δ < 0)."""
+        overlap δ, contact radius a, whether it is held in the JKR neck (in contact with δ < 0)
+        and whether the pair holds an intact bond (a bonded pair may be apart)."""
         s = sim.state
         nl = sim.neighbor
-        i, j, k, fn, ft, delta, a = self.kernels.pair_contacts(
+        i, j, k, fn, ft, delta, a, touching, bond = self.kernels.pair_contacts(
             s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j, nl.image, nl.shifts,
             nl.hist, self.coef, sim.dt)
         return {"id1": s.id[i], "id2": s.id[j], "x1": s.x[i],
                 "x2": s.x[j] - nl.shifts[nl.image[k]], "fn": fn, "ft": ft, "delta": delta,
-                "contact_radius": a, "neck": delta < 0.0}
+                "contact_radius": a, "neck": (delta < 0.0) & touching, "bond": bond != 0.0}
 
     def compute(self, sim, update: bool) -> None:
         """Overwrite f and torque with the contact forces and torques."""
         s = sim.state
         nl = sim.neighbor
+        create = update and self.bonds_may_form(sim)
         chunks = max(1, min(numba.get_num_threads(), s.n // 64 + 1))
         if chunks == 1:
             # one chunk: the kernel accumulates straight into f and torque, nothing to reduce
             self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
                                      nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
-                                     s.f[None], s.torque[None])
+                                     create, s.f[None], s.torque[None])
             return
         if self._fbuf.shape[:2] != (chunks, s.n):
             self._fbuf = np.zeros((chunks, s.n, 3))
             self._tbuf = np.zeros((chunks, s.n, 3))
         self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
-                                 nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
+                                 nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update, create,
                                  self._fbuf, self._tbuf)
         reduce_buffers(self._fbuf, self._tbuf, s.f, s.torque)

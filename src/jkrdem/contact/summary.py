@@ -44,4 +44,13 @@ def _line(label: str, model: ContactModel, c: np.ndarray, R: float) -> str:
         a0 = (9.0 * math.pi * w * R * R / (2.0 * c[C.E_STAR])) ** (1.0 / 3.0)
         text += (f", w = {w:.6g}; for R* = {R:.4g}: F_c = {fc:.6g}, a_0 = {a0:.6g}, "
                  f"delta_c = {critical_overlap(c, R):.6g}")
+    if model.rolling != "off":
+        text += f"; rolling_friction {model.rolling}: mu_r = {c[C.MU_R]:.6g}"
+    if model.cohesion in ("sjkr", "sjkr2"):
+        text += f"; cohesion {model.cohesion}: k = {c[C.COH_K]:.6g} (energy/length^3)"
+    if model.cohesion == "bond" and c[C.B_LAMBDA] > 0.0 and not label.startswith("wall"):
+        text += (f"; bond: r_b = {c[C.B_LAMBDA]:.4g} x min radius, forms below centre distance "
+                 f"{c[C.B_CREATE]:.6g}, breaks beyond {c[C.B_DMAX]:.6g}"
+                 + (f" or at sigma > {c[C.B_SIGMA]:.6g}, tau > {c[C.B_TAU]:.6g}"
+                    if c[C.B_STRESS] else ""))
     return text

@@ -24,6 +24,19 @@ PROPERTIES: dict[str, str] = {
     "cohesionEnergyDensity": "peratomtypepair",
     "workOfAdhesion": "peratomtypepair",
     "characteristicVelocity": "scalar",
+    # cohesion bond (contact-models.md §7, names as LIGGGHTS-INL)
+    "radiusMultiplierBond": "peratomtypepair",
+    "normalBondStiffnessPerUnitArea": "peratomtypepair",
+    "tangentialBondStiffnessPerUnitArea": "peratomtypepair",
+    "maxDistanceBond": "peratomtypepair",
+    "maxSigmaBond": "peratomtypepair",
+    "maxTauBond": "peratomtypepair",
+    "createDistanceBond": "peratomtypepair",
+    "tsCreateBond": "scalar",
+    "dampingNormalForceBond": "peratomtypepair",
+    "dampingTangentialForceBond": "peratomtypepair",
+    "dampingNormalTorqueBond": "peratomtypepair",
+    "dampingTangentialTorqueBond": "peratomtypepair",
 }
 
 ALIASES: dict[str, str] = {"cohesionEnergySurfaceDensity": "cohesionEnergyDensity"}
@@ -39,6 +52,19 @@ _RANGES: dict[str, tuple[float, bool, float, bool]] = {
     "cohesionEnergyDensity": (0.0, True, math.inf, False),
     "workOfAdhesion": (0.0, True, math.inf, False),
     "characteristicVelocity": (0.0, False, math.inf, False),
+    "radiusMultiplierBond": (0.0, True, math.inf, False),
+    "normalBondStiffnessPerUnitArea": (0.0, True, math.inf, False),
+    "tangentialBondStiffnessPerUnitArea": (0.0, True, math.inf, False),
+    "maxDistanceBond": (0.0, False, math.inf, False),
+    "maxSigmaBond": (0.0, False, math.inf, False),
+    "maxTauBond": (0.0, False, math.inf, False),
+    "createDistanceBond": (0.0, True, math.inf, False),
+    "tsCreateBond": (0.0, True, math.inf, False),
+    # LIGGGHTS-INL: a damping fraction of the load, 0 to 1
+    "dampingNormalForceBond": (0.0, True, 1.0, True),
+    "dampingTangentialForceBond": (0.0, True, 1.0, True),
+    "dampingNormalTorqueBond": (0.0, True, 1.0, True),
+    "dampingTangentialTorqueBond": (0.0, True, 1.0, True),
 }
 
 _SYMMETRY_RTOL = 1e-12
@@ -150,10 +176,17 @@ class Materials:
     ``soft_particles`` is LIGGGHTS' ``soft_particles yes``: it turns the unit system's lower limit
     on Young's modulus into a warning. It may be switched after the modulus is set, which is why
     :meth:`validate` re-checks that limit.
+
+    ``coarse_graining`` (ℓ), ``adhesion_cg_power`` and ``cg_model_check`` are set by
+    ``Simulation.set_coarse_graining`` (spec §8) and read when the contact coefficient tables
+    are built (pairs and walls alike): the JKR work of adhesion becomes w·ℓ^power.
     """
 
     units: UnitSystem
     soft_particles: bool = False
+    coarse_graining: float = 1.0
+    adhesion_cg_power: int = 1
+    cg_model_check: str = "error"
     warnings: list[str] = field(default_factory=list, init=False)
     _values: dict[str, np.ndarray] = field(default_factory=dict, init=False)
     _used: set[str] = field(default_factory=set, init=False)

@@ -45,6 +45,9 @@ def write_restart(sim, path: str | Path) -> None:
         a["step"], a["time"], a["dt"] = sim.step, sim.time, sim.dt
         a["units"], a["ntypes"] = sim.units.name, sim.ntypes
         a["soft_particles"] = sim.materials.soft_particles
+        m = sim.materials
+        a["coarse_graining"] = json.dumps([sim.coarse_graining, m.coarse_graining,
+                                           m.adhesion_cg_power, m.cg_model_check])
         a["pair_model"] = sim.pair.model.describe() if sim.pair is not None else ""
         a["groups"] = json.dumps(sim.groups)
         a["resume_fingerprint"] = resume
@@ -102,6 +105,10 @@ def read_restart(sim, path: str | Path) -> None:
         sim.box.initial_lo[:] = box["initial_lo"][()]
         sim.box.initial_hi[:] = box["initial_hi"][()]
         sim.materials.soft_particles = bool(a["soft_particles"])
+        if "coarse_graining" in a:     # the skin stored below is scaled already
+            m = sim.materials
+            (sim.coarse_graining, m.coarse_graining, m.adhesion_cg_power,
+             m.cg_model_check) = json.loads(a["coarse_graining"])
         for name in h["materials"]:
             values = h["materials"][name][()]
             sim.materials._values[name] = values      # validated when written

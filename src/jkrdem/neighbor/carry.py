@@ -2,12 +2,32 @@
 
 History rows are keyed by the pair's particle ids (lower id in the high word), never by array
 index, so any reorder or resort of the particles keeps them. Vector columns flip sign when the
-new list stores the pair the other way round.
+new list stores the pair the other way round. A row is carried while its contact is active or
+while it holds an intact bond (``cohesion bond``: a bonded pair may be apart).
 """
 import numpy as np
 from numba import njit, prange
 
-from ..contact.history import ACTIVE
+from ..contact.history import ACTIVE, BOND, FLIP_ON_SWAP
+
+
+def fit_history(nl, width: int) -> None:
+    """Make the list's history rows ``width`` columns wide (``contact.history.row_length`` of
+    the pair model), keeping the columns both widths share: a plain model keeps its narrow
+    rows, and a list read from a restart of another width is brought to the model's."""
+    old = nl.hist
+    if old.shape[1] != width:
+        new = np.zeros((old.shape[0], width))
+        keep = min(width, old.shape[1])
+        new[:, :keep] = old[:, :keep]
+        nl.hist = new
+    nl.hist_len = width
+    nl.flip = FLIP_ON_SWAP[:width].copy()
+
+
+@njit(cache=True, inline="always")
+def _kept(hist, k, bonds):
+    return hist[k, ACTIVE] != 0.0 or (bonds and hist[k, BOND] != 0.0)
 
 
 @njit(cache=True, inline="always")
@@ -19,11 +39,13 @@ def _key(a, b):
 
 @njit(cache=True)
 def collect(nl_start, nl_j, ids, hist):
-    """Sorted keys, rows and orientation (owner has the lower id) of the active contacts."""
+    """Sorted keys, rows and orientation (owner has the lower id) of the active contacts and
+    intact bonds."""
     n = nl_start.shape[0] - 1
+    bonds = hist.shape[1] > BOND
     count = 0
     for k in range(nl_start[n]):
-        if hist[k, ACTIVE] != 0.0:
+        if _kept(hist, k, bonds):
             count += 1
     keys = np.empty(count, dtype=np.int64)
     rows = np.empty((count, hist.shape[1]), dtype=hist.dtype)
@@ -31,7 +53,7 @@ def collect(nl_start, nl_j, ids, hist):
     m = 0
     for i in range(n):
         for k in range(nl_start[i], nl_start[i + 1]):
-            if hist[k, ACTIVE] != 0.0:
+            if _kept(hist, k, bonds):
                 j = nl_j[k]
                 keys[m] = _key(ids[i], ids[j])
                 rows[m] = hist[k]

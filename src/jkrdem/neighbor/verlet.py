@@ -30,7 +30,8 @@ class NeighborList:
         self.reach = 0.0
         self.hist_len = hist_len
         self.flip = np.zeros(hist_len, dtype=np.bool_)
-        self.flip[: FLIP_ON_SWAP.size] = FLIP_ON_SWAP
+        k = min(FLIP_ON_SWAP.size, self.flip.size)
+        self.flip[:k] = FLIP_ON_SWAP[:k]
         self.start = np.zeros(1, dtype=np.int64)
         self.j = np.zeros(0, dtype=np.int32)
         self.image = np.zeros(0, dtype=np.int8)

@@ -14,13 +14,14 @@ import numpy as np
 from numba import njit
 
 from ..contact.compose import compose_model
-from ..contact.history import HIST_LEN
-from ..contact.model import ContactModel, parse_model
+from ..contact.history import row_length
+from ..contact.model import ContactModel
 from ..contact.table import build_table, max_reach
 from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 from ..neighbor.triangles import triangle_candidates
 from .mesh import MeshSurface
+from .primitive import wall_model
 
 MAX_CONTACTS = 4     # contacts one particle can hold with one mesh wall (3 at a box corner)
 
@@ -28,7 +29,7 @@ MAX_CONTACTS = 4     # contacts one particle can hold with one mesh wall (3 at a
 class MeshWall(Fix):
     def __init__(self, id: str, model: ContactModel | str, mesh_ids, group: str = "all"):
         super().__init__(id, group)
-        self.model = parse_model(model) if isinstance(model, str) else model
+        self.model = wall_model(model, id)
         self.mesh_ids = list(mesh_ids)
         if not self.mesh_ids:
             raise InputError(f"fix {id}: a mesh wall needs at least one mesh", token=id)
@@ -63,11 +64,15 @@ class MeshWall(Fix):
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
         self._kernels = compose_model(self.model)
         s = sim.state
+        width = row_length(self.model)      # only the columns this model's kernel uses
         for what, shape, dtype in (("tri", (MAX_CONTACTS,), np.int64),
-                                   ("hist", (MAX_CONTACTS, HIST_LEN), np.float64),
+                                   ("hist", (MAX_CONTACTS, width), np.float64),
                                    ("normal", (MAX_CONTACTS, 3), np.float64)):
-            if not s.has_field(self._field(what)):
-                s.add_field(self._field(what), shape, dtype)
+            name = self._field(what)
+            if s.has_field(name) and s.field(name).shape[1:] != shape:
+                s.remove_field(name)
+            if not s.has_field(name):
+                s.add_field(name, shape, dtype)
         self._tri_type = np.concatenate([np.full(m.ntri, m.material_type, dtype=np.int64)
                                          for m in self._meshes])
         self._built_for = None

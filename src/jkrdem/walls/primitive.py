@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..contact.compose import compose_model
-from ..contact.history import HIST_LEN
+from ..contact.history import row_length
 from ..contact.model import ContactModel, parse_model
 from ..contact.table import build_table
 from ..core.errors import InputError, unknown
@@ -20,12 +20,22 @@ PLANES = {"xplane": 0, "yplane": 1, "zplane": 2}
 CYLINDERS = {"xcylinder": 0, "ycylinder": 1, "zcylinder": 2}
 
 
+def wall_model(model: ContactModel | str, wall_id: str) -> ContactModel:
+    """The wall's contact model; bonds form between particles only, so a wall refuses them."""
+    model = parse_model(model) if isinstance(model, str) else model
+    if model.cohesion == "bond":
+        raise InputError(f"wall {wall_id}: 'cohesion bond' acts between particles only; give the "
+                         "wall the model without it (walls never bond)", token="bond",
+                         allowed=["off", "sjkr", "sjkr2"])
+    return model
+
+
 class PrimitiveWall(Fix):
     """What every primitive wall shares: model, material type, coefficient table, history."""
 
     def __init__(self, id: str, model: ContactModel | str, material_type: int, group: str):
         super().__init__(id, group)
-        self.model = parse_model(model) if isinstance(model, str) else model
+        self.model = wall_model(model, id)
         self.material_type = int(material_type)
         self.coef = None
         self._kernels = None
@@ -45,8 +55,12 @@ class PrimitiveWall(Fix):
                              f"the box's types 1..{sim.ntypes}", token=str(self.material_type))
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
         self._kernels = compose_model(self.model)
-        if not sim.state.has_field(self.history_field):
-            sim.state.add_field(self.history_field, (HIST_LEN,))
+        width = row_length(self.model)      # only the columns this model's kernel uses
+        s = sim.state
+        if s.has_field(self.history_field) and s.field(self.history_field).shape[1] != width:
+            s.remove_field(self.history_field)
+        if not s.has_field(self.history_field):
+            s.add_field(self.history_field, (width,))
 
     def remove(self, sim) -> None:
         sim.state.remove_field(self.history_field)

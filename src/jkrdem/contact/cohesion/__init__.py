@@ -1,0 +1,13 @@
+"""Cohesion models (``cohesion off|sjkr|sjkr2|bond``, spec §7). Every module answers the same
+questions, as pure scalar ``@njit`` functions with identical signatures, so the composer can
+plug any of them in:
+
+``force(δ, r, r_i, r_j, R, c)``  cohesive normal force of a touching contact (negative =
+                                  attractive), added to the normal model's force in
+                                  ``_contact_core`` (pairs and walls; a wall passes r_j = 0)
+``bond(...)``                     the parallel bond of a particle pair (``cohesion.bond``), called
+                                  from ``_contact`` only: walls hold no bonds
+
+``COHESION`` says whether ``force`` adds anything, ``BOND`` whether the model has bonds; the
+kernels test these compile-time constants, so a model without them pays nothing.
+"""

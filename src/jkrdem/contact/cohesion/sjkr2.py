@@ -1,0 +1,25 @@
+"""``cohesion sjkr2`` — the modified simplified JKR cohesion of LIGGGHTS-PUBLIC (spec §7):
+
+    F = k·A along n, attractive, while the spheres overlap,   A = 2π·δ·(2R*)
+
+k = ``cohesionEnergyDensity`` [energy/length³]. Against a wall (r_j = 0 from the kernels) the
+spec is silent; we take LIGGGHTS-PUBLIC's A = 2π·r_i·δ (its cohesion_model_sjkr2 wall branch),
+not 2πδ·2R* with R* = r_i, so a script ported from LIGGGHTS gets the same wall adhesion.
+``tangential_reduce on``: friction sees F_n,c + F.
+"""
+import math
+
+from numba import njit
+
+from ..coefficients import COH_K
+from ._nobond import bond  # noqa: F401
+
+COHESION = True
+BOND = False
+
+
+@njit(cache=True, inline="always")
+def force(delta, r, ri, rj, R, c):
+    if rj == 0.0:
+        return -c[COH_K] * 2.0 * math.pi * ri * delta
+    return -c[COH_K] * 2.0 * math.pi * delta * 2.0 * R
