@@ -12,9 +12,10 @@ the new particles get forces on the step they appear.
 Placement, as LIGGGHTS: particles are placed one after the other, largest first, each with up
 to ``maxattempt`` random candidates tried against what is already there and what this step
 placed (overlap.py) before the next particle's turn. The candidates are drawn in batches of 10
-per particle (vectorised), so a particle that needs more than 10 tries gets its next batch
-after the others had their first. As in LIGGGHTS the step has one budget of n·maxattempt tries
-shared by its n particles. Particles that found no room are not inserted (a warning, and the
+per particle (vectorised); a pass stops at the first particle whose batch found no room, and
+the next pass starts with it, so the order is kept as in LIGGGHTS (a particle keeps its turn
+until it is placed). As in LIGGGHTS the step has one budget of n·maxattempt tries shared by
+its n particles. Particles that found no room are not inserted (a warning, and the
 count in the run summary).
 
 Velocities: ``vel constant`` as given; ``vel uniform|gaussian mean fluct`` draws mean ± fluct
@@ -217,13 +218,16 @@ class InsertFix(Fix):
         while pending.size and spent < budget:
             m = pending.size
             tries = max(1, min(_BATCH, (budget - spent) // m))
-            spent += m * tries
             cand = self._sample(sim, np.repeat(r[pending], tries))
             if grid is not None:
-                took = grid.place(cand, r[pending])
+                # in order, as LIGGGHTS: a particle keeps its turn until it is placed or the
+                # budget is spent, so smaller ones cannot fill the room of a larger one first
+                took, tried = grid.place(cand, r[pending])
+                spent += tried * tries
             else:
                 ok = np.isfinite(cand).all(axis=1).reshape(m, tries)
                 took = np.where(ok.any(axis=1), ok.argmax(axis=1), -1)
+                spent += m * tries
             hit = took >= 0
             x[pending[hit]] = cand.reshape(m, tries, 3)[np.flatnonzero(hit), took[hit]]
             pending = pending[~hit]

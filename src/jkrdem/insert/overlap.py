@@ -103,7 +103,9 @@ def _fill(x, r, xs, rs, count, head, nxt, lo, inv, ncell, periodic, length):
 @njit(cache=True)
 def _place(cand, rad, tries, xs, rs, count, head, nxt, lo, inv, ncell, periodic, length, out):
     """Particle k has candidates cand[k*tries : (k+1)*tries], tried in order; the first free
-    one is taken (out[k] = its number, -1 if none) before particle k+1 is tried."""
+    one is taken (out[k] = its number) before particle k+1 is tried. The first particle that
+    finds no free candidate stops the pass (out[k] = -1 for it and all after it), so a later,
+    smaller particle never takes the room of an earlier one. Returns how many were tried."""
     for k in range(rad.shape[0]):
         for t in range(tries):
             p = cand[k * tries + t]
@@ -113,6 +115,9 @@ def _place(cand, rad, tries, xs, rs, count, head, nxt, lo, inv, ncell, periodic,
                 _store(p, rad[k], xs, rs, count, head, nxt, lo, inv, ncell, periodic, length)
                 out[k] = t
                 break
+        if out[k] < 0:
+            return k + 1
+    return rad.shape[0]
 
 
 class OverlapGrid:
@@ -148,10 +153,11 @@ class OverlapGrid:
 
     def place(self, cand: np.ndarray, rad: np.ndarray) -> np.ndarray:
         """``cand`` holds tries = len(cand) // len(rad) candidates per radius, particle after
-        particle; returns the number of the candidate each one took, -1 for none (NaN rows are
-        never taken)."""
+        particle; returns (the number of the candidate each one took, -1 for none, and how many
+        particles were tried: the pass stops at the first that found no room). NaN rows are
+        never taken."""
         out = np.full(rad.shape[0], -1, dtype=np.int64)
-        _place(np.ascontiguousarray(cand, dtype=np.float64),
-               np.ascontiguousarray(rad, dtype=np.float64), cand.shape[0] // max(rad.shape[0], 1),
-               *self._args(), out)
-        return out
+        tried = _place(np.ascontiguousarray(cand, dtype=np.float64),
+                       np.ascontiguousarray(rad, dtype=np.float64),
+                       cand.shape[0] // max(rad.shape[0], 1), *self._args(), out)
+        return out, tried
