@@ -340,6 +340,14 @@ class Simulation:
             raise unknown("dump ID", output_id, self.outputs)
         self.outputs.pop(output_id).close()
 
+    def reset_timestep(self, step: int) -> None:
+        """``reset_timestep N``: the step counter becomes N; fixes shift their schedules."""
+        if int(step) < 0:
+            raise InputError(f"reset_timestep needs N >= 0, got {step}", command="reset_timestep")
+        old, self.step = self.step, int(step)
+        for fix in self.fixes.values():
+            fix.reset_timestep(self, old, self.step)
+
     # -- resuming without recomputing -----------------------------------------------------
     def fingerprint(self) -> str:
         """Everything the forces depend on besides the particle arrays, as a canonical string:

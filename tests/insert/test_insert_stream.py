@@ -121,3 +121,16 @@ def test_extrusion_settings_are_checked(extra, message):
 def test_velocity_parallel_to_the_face_is_refused():
     with pytest.raises(InputError, match="parallel to the face"):
         stream(f"extrude_length {L}", vel="1 0 0").run(1)
+
+
+def test_reset_timestep_shifts_the_schedule():
+    """LIGGGHTS shifts the next insertion and the release steps with reset_timestep, so a
+    stream continues after ``read_restart; reset_timestep 0`` (the insert_stream tutorial)."""
+    sim = stream(f"extrude_length {L}")
+    sim.run(1)
+    assert sim.fixes["ins"].next_insertion == 401
+    sim.reset_timestep(5000)
+    assert sim.fixes["ins"].next_insertion == 5400
+    n = sim.state.n
+    sim.run(400)
+    assert sim.state.n > n                               # the second packet came at 5400

@@ -24,4 +24,4 @@ def cmd_reset_timestep(runner, args):
     n = integer(args[0], "the new time step number")
     if n < 0:
         raise InputError(f"reset_timestep needs N >= 0, got {n}", token=args[0])
-    runner.sim.step = n
+    runner.sim.reset_timestep(n)

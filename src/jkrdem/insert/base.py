@@ -264,6 +264,11 @@ class InsertFix(Fix):
     def next_insertion(self) -> int | None:
         return self._next
 
+    def reset_timestep(self, sim, old: int, new: int) -> None:
+        # LIGGGHTS FixInsert::reset_timestep: the next insertion keeps its distance in steps
+        if self._next is not None and self._next > 0:
+            self._next += new - old
+
     # -- restarts ------------------------------------------------------------------------
     def state_dict(self) -> dict:
         return {"rng": rng_state(self._rng), "next": self._next, "ninserted": self._ninserted,

@@ -194,6 +194,15 @@ class InsertStream(RateInsert):
         return (f"from face {self.insertion_face} (area {self._face.area:.6g}, slab {depth:.6g} "
                 f"deep, |v.n| {self._vn:.6g}): {super()._describe(sim)}")
 
+    def reset_timestep(self, sim, old: int, new: int) -> None:
+        # LIGGGHTS reset_releasedata: insertion and release steps of riding particles move too
+        super().reset_timestep(sim, old, new)
+        if sim.state.has_field(self.field_name):
+            rel = sim.state.field(self.field_name)
+            riding = rel[:, 3] > 0
+            rel[riding, 3:5] += new - old
+        self._release_until += new - old
+
     def state_dict(self) -> dict:
         state = super().state_dict()
         state.update(stream=None if self._stream is None else list(self._stream),

@@ -56,6 +56,10 @@ class Fix:
     def end_of_run(self, sim) -> None:
         """After the last step of a run (summaries)."""
 
+    def reset_timestep(self, sim, old: int, new: int) -> None:
+        """``reset_timestep``: the step counter jumps from ``old`` to ``new``; a fix with a
+        schedule in step numbers shifts it by the difference (as LIGGGHTS's insertion fixes)."""
+
     def state_dict(self) -> dict:
         """State beyond the parameters, for restarts: {name: numpy array | JSON-able value}."""
         return {}
