@@ -14,6 +14,19 @@ from jkrdem.contact.history import ACTIVE
 from jkrdem.contact.kernel_template import _contact_core
 
 # --- wall kernels (appended by the composer) ---
+from jkrdem.contact.triangle_geometry import closest_on_triangle, point_triangle_distance
+
+
+@njit(cache=True, inline="always")
+def _add_wall_contact(i, res, f, torque):
+    """Force and torque of one wall contact (``_contact_core``'s result) onto particle i."""
+    f[i, 0] += res[1]
+    f[i, 1] += res[2]
+    f[i, 2] += res[3]
+    torque[i, 0] += res[4]
+    torque[i, 1] += res[5]
+    torque[i, 2] += res[6]
+
 @njit(cache=True, parallel=True)
 def plane_wall_forces(x, v, omega, radius, mass, ptype, axis, position, wall_type, wall_v,
                       hist, coef, dt, update, f, torque):
@@ -37,12 +50,7 @@ def plane_wall_forces(x, v, omega, radius, mass, ptype, axis, position, wall_typ
                             omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h, c, dt, update)
         if not res[0]:
             continue
-        f[i, 0] += res[1]
-        f[i, 1] += res[2]
-        f[i, 2] += res[3]
-        torque[i, 0] += res[4]
-        torque[i, 1] += res[5]
-        torque[i, 2] += res[6]
+        _add_wall_contact(i, res, f, torque)
 
 
 
@@ -80,60 +88,7 @@ def cylinder_wall_forces(x, v, omega, radius, mass, ptype, axis, cyl_radius, c1,
                             omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h, c, dt, update)
         if not res[0]:
             continue
-        f[i, 0] += res[1]
-        f[i, 1] += res[2]
-        f[i, 2] += res[3]
-        torque[i, 0] += res[4]
-        torque[i, 1] += res[5]
-        torque[i, 2] += res[6]
-
-
-@njit(cache=True, inline="always")
-def _closest_on_triangle(px, py, pz, tri):
-    """Closest point of triangle ``tri`` (3×3 corners) to p and which feature it lies on:
-    0 face, 1 edge, 2 vertex (Ericson, Real-Time Collision Detection §5.1.5, by Voronoi
-    regions, so the feature is decided exactly rather than by a tolerance)."""
-    ax, ay, az = tri[0, 0], tri[0, 1], tri[0, 2]
-    abx, aby, abz = tri[1, 0] - ax, tri[1, 1] - ay, tri[1, 2] - az
-    acx, acy, acz = tri[2, 0] - ax, tri[2, 1] - ay, tri[2, 2] - az
-    apx, apy, apz = px - ax, py - ay, pz - az
-    d1 = abx * apx + aby * apy + abz * apz
-    d2 = acx * apx + acy * apy + acz * apz
-    if d1 <= 0.0 and d2 <= 0.0:
-        return ax, ay, az, 2
-    bpx, bpy, bpz = px - tri[1, 0], py - tri[1, 1], pz - tri[1, 2]
-    d3 = abx * bpx + aby * bpy + abz * bpz
-    d4 = acx * bpx + acy * bpy + acz * bpz
-    if d3 >= 0.0 and d4 <= d3:
-        return tri[1, 0], tri[1, 1], tri[1, 2], 2
-    vc = d1 * d4 - d3 * d2
-    if vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-        t = d1 / (d1 - d3)
-        return ax + t * abx, ay + t * aby, az + t * abz, 1
-    cpx, cpy, cpz = px - tri[2, 0], py - tri[2, 1], pz - tri[2, 2]
-    d5 = abx * cpx + aby * cpy + abz * cpz
-    d6 = acx * cpx + acy * cpy + acz * cpz
-    if d6 >= 0.0 and d5 <= d6:
-        return tri[2, 0], tri[2, 1], tri[2, 2], 2
-    vb = d5 * d2 - d1 * d6
-    if vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-        t = d2 / (d2 - d6)
-        return ax + t * acx, ay + t * acy, az + t * acz, 1
-    va = d3 * d6 - d5 * d4
-    if va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
-        t = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-        bx, by, bz = tri[1, 0], tri[1, 1], tri[1, 2]
-        return (bx + t * (tri[2, 0] - bx), by + t * (tri[2, 1] - by), bz + t * (tri[2, 2] - bz), 1)
-    denom = 1.0 / (va + vb + vc)
-    v_ = vb * denom
-    w_ = vc * denom
-    return (ax + abx * v_ + acx * w_, ay + aby * v_ + acy * w_, az + abz * v_ + acz * w_, 0)
-
-
-@njit(cache=True)
-def _point_triangle_distance(px, py, pz, tri):
-    qx, qy, qz, _ = _closest_on_triangle(px, py, pz, tri)
-    return math.sqrt((px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2)
+        _add_wall_contact(i, res, f, torque)
 
 
 @njit(cache=True, parallel=True)
@@ -213,12 +168,7 @@ def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tri
                                     coef[ptype[i] - 1, tri_type[t] - 1], dt, update)
                 if not res[0] or nout == maxc:
                     continue
-                f[i, 0] += res[1]
-                f[i, 1] += res[2]
-                f[i, 2] += res[3]
-                torque[i, 0] += res[4]
-                torque[i, 1] += res[5]
-                torque[i, 2] += res[6]
+                _add_wall_contact(i, res, f, torque)
                 out_tri[nout] = t + 1
                 out_hist[nout] = h
                 out_n[nout] = nrm[a]
@@ -243,7 +193,7 @@ def _potential_contacts(p, ri, c0, c1, cand_tri, tris, reach, slots, kt, kq, kd,
     nk = 0
     for k in range(c0, c1):
         t = cand_tri[k]
-        qx, qy, qz, feat = _closest_on_triangle(p[0], p[1], p[2], tris[t])
+        qx, qy, qz, feat = closest_on_triangle(p[0], p[1], p[2], tris[t])
         d = math.sqrt((p[0] - qx) ** 2 + (p[1] - qy) ** 2 + (p[2] - qz) ** 2)
         if d >= ri:
             if d >= ri + reach:
@@ -282,7 +232,7 @@ def _one_contact_per_point(p, ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nr
             # q_a on triangle b means b's own closest point is at least as close (up to rounding),
             # so q_a is no local minimum of the distance to the surface: not a contact
             elif (kf[a] > 0 and kd[b] <= kd[a] + tol
-                  and _point_triangle_distance(kq[a, 0], kq[a, 1], kq[a, 2], tris[kt[b]]) <= tol):
+                  and point_triangle_distance(kq[a, 0], kq[a, 1], kq[a, 2], tris[kt[b]]) <= tol):
                 keep[a] = False
                 break
     m = 0

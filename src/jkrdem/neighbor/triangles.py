@@ -13,50 +13,9 @@ import math
 import numpy as np
 from numba import njit, prange
 
+from ..contact.triangle_geometry import point_triangle_distance
+
 MAX_CELLS = 1 << 21
-
-
-@njit(cache=True)
-def _closest_distance(px, py, pz, tri):
-    # same Voronoi-region algorithm as the contact kernel (walls_template._closest_on_triangle)
-    ax, ay, az = tri[0, 0], tri[0, 1], tri[0, 2]
-    abx, aby, abz = tri[1, 0] - ax, tri[1, 1] - ay, tri[1, 2] - az
-    acx, acy, acz = tri[2, 0] - ax, tri[2, 1] - ay, tri[2, 2] - az
-    apx, apy, apz = px - ax, py - ay, pz - az
-    d1 = abx * apx + aby * apy + abz * apz
-    d2 = acx * apx + acy * apy + acz * apz
-    qx, qy, qz = ax, ay, az
-    if not (d1 <= 0.0 and d2 <= 0.0):
-        bpx, bpy, bpz = px - tri[1, 0], py - tri[1, 1], pz - tri[1, 2]
-        d3 = abx * bpx + aby * bpy + abz * bpz
-        d4 = acx * bpx + acy * bpy + acz * bpz
-        cpx, cpy, cpz = px - tri[2, 0], py - tri[2, 1], pz - tri[2, 2]
-        d5 = abx * cpx + aby * cpy + abz * cpz
-        d6 = acx * cpx + acy * cpy + acz * cpz
-        vc = d1 * d4 - d3 * d2
-        vb = d5 * d2 - d1 * d6
-        va = d3 * d6 - d5 * d4
-        if d3 >= 0.0 and d4 <= d3:
-            qx, qy, qz = tri[1, 0], tri[1, 1], tri[1, 2]
-        elif vc <= 0.0 and d1 >= 0.0 and d3 <= 0.0:
-            t = d1 / (d1 - d3)
-            qx, qy, qz = ax + t * abx, ay + t * aby, az + t * abz
-        elif d6 >= 0.0 and d5 <= d6:
-            qx, qy, qz = tri[2, 0], tri[2, 1], tri[2, 2]
-        elif vb <= 0.0 and d2 >= 0.0 and d6 <= 0.0:
-            t = d2 / (d2 - d6)
-            qx, qy, qz = ax + t * acx, ay + t * acy, az + t * acz
-        elif va <= 0.0 and (d4 - d3) >= 0.0 and (d5 - d6) >= 0.0:
-            t = (d4 - d3) / ((d4 - d3) + (d5 - d6))
-            qx = tri[1, 0] + t * (tri[2, 0] - tri[1, 0])
-            qy = tri[1, 1] + t * (tri[2, 1] - tri[1, 1])
-            qz = tri[1, 2] + t * (tri[2, 2] - tri[1, 2])
-        else:
-            denom = 1.0 / (va + vb + vc)
-            v_ = vb * denom
-            w_ = vc * denom
-            qx, qy, qz = ax + abx * v_ + acx * w_, ay + aby * v_ + acy * w_, az + abz * v_ + acz * w_
-    return math.sqrt((px - qx) ** 2 + (py - qy) ** 2 + (pz - qz) ** 2)
 
 
 @njit(cache=True)
@@ -106,7 +65,7 @@ def _candidates(x, radius, extra, tris, lo, inv_h, dims, cell_start, cell_items)
         cut = radius[i] + extra
         k = 0
         for m in range(cell_start[cid], cell_start[cid + 1]):
-            if _closest_distance(x[i, 0], x[i, 1], x[i, 2], tris[cell_items[m]]) < cut:
+            if point_triangle_distance(x[i, 0], x[i, 1], x[i, 2], tris[cell_items[m]]) < cut:
                 k += 1
         count[i + 1] = k
     for i in range(n):
@@ -120,7 +79,7 @@ def _candidates(x, radius, extra, tris, lo, inv_h, dims, cell_start, cell_items)
         k = count[i]
         for m in range(cell_start[cid], cell_start[cid + 1]):
             t = cell_items[m]
-            if _closest_distance(x[i, 0], x[i, 1], x[i, 2], tris[t]) < cut:
+            if point_triangle_distance(x[i, 0], x[i, 1], x[i, 2], tris[t]) < cut:
                 out[k] = t
                 k += 1
     return count, out
