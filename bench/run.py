@@ -3,6 +3,7 @@
     python bench/run.py                      # start-up + beds: jkr/hertz × 10k/100k × 1/2 threads, 3 pairs
     python bench/run.py --suite all          # + pour, scaling to 1M with memory, start-up times
     python bench/run.py --suite beds --sizes 10k --pairs 5 --load 1   # with one core kept busy
+    python bench/run.py --suite mesh --threads 1   # 100k bed: 10k-triangle mesh box vs 5 planes
 
 Runs alternate A (jkrdem) B (LAMMPS) A B ... on the same data file, each in a fresh process;
 LAMMPS uses 1 and 2 MPI ranks (pair granular has no OpenMP variant) where jkrdem uses 1 and 2
@@ -158,6 +159,27 @@ def startup(args, results):
           flush=True)
 
 
+def mesh(args, results):
+    """jkrdem alone: the 100k bed in a ~10k-triangle box mesh against the same bed in 5 primitive
+    planes, both in one process (bench/mesh_walls.py), per thread count."""
+    for threads in args.threads:
+        name = "mesh.json" if threads == 1 else f"mesh-{threads}threads.json"
+        out = HERE / "results" / name
+        cmd = [sys.executable, str(HERE / "mesh_walls.py"), "--threads", str(threads),
+               "--repeats", str(args.pairs), "--out", str(out)]
+        proc = subprocess.run(cmd, capture_output=True, text=True,
+                              env=dict(os.environ, NUMBA_NUM_THREADS=str(threads)))
+        if proc.returncode != 0:
+            raise RuntimeError(f"mesh_walls.py failed:\n{proc.stderr}")
+        r = json.loads(out.read_text())
+        results["mesh"].append({"threads": threads, "file": str(out),
+                                "planes_ns": r["planes"]["ns_per_particle_step_median"],
+                                "mesh_ns": r["mesh"]["ns_per_particle_step_median"],
+                                "ratio_median": r["ratio_median"],
+                                "cpu_ratio_median": r["cpu_ratio_median"]})
+        print(proc.stdout.strip().splitlines()[-2], flush=True)
+
+
 def machine() -> dict:
     cpu = ""
     try:
@@ -173,8 +195,8 @@ def machine() -> dict:
 
 def main(argv=None) -> dict:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--suite", choices=("standard", "beds", "pour", "scaling", "startup", "all"),
-                   default="standard", help="standard = startup + beds")
+    p.add_argument("--suite", default="standard", help="standard = startup + beds",
+                   choices=("standard", "beds", "pour", "scaling", "startup", "mesh", "all"))
     p.add_argument("--models", nargs="+", default=["jkr", "hertz"])
     p.add_argument("--sizes", nargs="+", default=["10k", "100k"], choices=list(SIZES))
     p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
@@ -188,14 +210,14 @@ def main(argv=None) -> dict:
     try:
         lammps_env.lmp_command(max(args.threads))
     except FileNotFoundError as exc:
-        if args.suite not in ("scaling", "startup"):
+        if args.suite not in ("scaling", "startup", "mesh"):
             sys.exit(f"bench/run.py: {exc}")
     make_data.main()
     results = {"machine": machine(), "args": {k: str(v) for k, v in vars(args).items()},
-               "beds": [], "pour": [], "scaling": []}
+               "beds": [], "pour": [], "scaling": [], "mesh": []}
     burner = Burner(args.load) if args.load else None
     try:
-        suites = {"all": ("startup", "beds", "pour", "scaling"),
+        suites = {"all": ("startup", "beds", "pour", "scaling", "mesh"),
                   "standard": ("startup", "beds")}.get(args.suite, (args.suite,))
         for name in suites:
             globals()[name](args, results)
