@@ -139,3 +139,15 @@ def test_malformed_scripts_as_their_own_process(name, tmp_path):
     lines = proc.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"{path.name}:{line}: ")
     assert substring in lines[0] and "Traceback" not in proc.stderr
+
+
+@pytest.mark.parametrize("path", [p for p in VALID if "print" not in p.read_text()
+                                  or " file " not in p.read_text()], ids=lambda p: p.stem)
+def test_valid_scripts_pass_check(path, tmp_path, monkeypatch, capsys):
+    """``jkrdem check`` accepts every valid script (values that need particles or a run, such
+    as ``$(z[500])`` in a print, are not evaluated). Scripts that write their own input files
+    with ``print ... file`` are left out: check mode writes nothing."""
+    from jkrdem.cli import main
+    shutil.copytree(CORPUS / "valid" / "meshes", tmp_path / "meshes")
+    monkeypatch.chdir(tmp_path)
+    assert main(["check", str(path)]) == 0, capsys.readouterr().err

@@ -184,7 +184,7 @@ def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tri
                 slot_n[i] = out_n
 
 
-_KMAX = 16      # triangles one sphere can touch at once before the merge (ample: 6 at a vertex)
+_KMAX = 32      # touching triangles kept before the merge; beyond, the farthest give way
 
 
 @njit(cache=True)
@@ -204,12 +204,20 @@ def _potential_contacts(p, ri, c0, c1, cand_tri, tris, reach, slots, kt, kq, kd,
                     held = True
             if not held:
                 continue
-        if nk < kt.shape[0]:
-            kt[nk] = t
-            kq[nk, 0], kq[nk, 1], kq[nk, 2] = qx, qy, qz
-            kd[nk] = d
-            kf[nk] = feat
+        k = nk
+        if nk == kt.shape[0]:     # full (a vertex shared by many triangles): keep the closest
+            k = 0
+            for m in range(1, nk):
+                if kd[m] > kd[k]:
+                    k = m
+            if d >= kd[k]:
+                continue
+        else:
             nk += 1
+        kt[k] = t
+        kq[k, 0], kq[k, 1], kq[k, 2] = qx, qy, qz
+        kd[k] = d
+        kf[k] = feat
     return nk
 
 

@@ -398,10 +398,26 @@ class Variables:
             if not _IMMEDIATE_FORMAT.match(fmt):
                 raise InputError(f"bad format '{fmt}' in $({body}:{fmt}): use one like %.6g, "
                                  "%10.3f or %.4e", token=fmt)
-        value = self.evaluate(body)
+        try:
+            value = self.evaluate(body)
+        except InputError as err:
+            if not (self._lenient() and _RUN_DEPENDENT.search(err.message)):
+                raise
+            value = math.nan
         if not math.isfinite(value):
+            if self._lenient():
+                # jkrdem check runs nothing: a value that needs particles or a run is unknown
+                self.notes.append(f"note: check: $({body}) depends on the run; not evaluated")
+                return "0"
             raise InputError(f"$({body}) is not a finite number", token=body)
         return fmt % value
+
+    def _lenient(self) -> bool:
+        return self.sim is not None and getattr(self.sim, "check_mode", False)
+
+
+# evaluation errors that only say the run has not happened (check mode): not script mistakes
+_RUN_DEPENDENT = re.compile(r"divide by 0|no particle has id|not a finite number")
 
 
 def _matching_paren(text: str, open_at: int) -> int:

@@ -8,7 +8,10 @@ geometry. The mesh is a fix only so that scripts can name it; it applies no forc
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from ..core.errors import InputError
 from ..integrate.fixes import Fix
@@ -18,6 +21,22 @@ def _cross(a, b) -> np.ndarray:
     """3-vector cross product (np.cross costs ~10 µs per call, this is called every step)."""
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
                      a[0] * b[1] - a[1] * b[0]])
+
+
+@njit(cache=True)
+def _geometry(v, areas, normals, centroids):
+    """Area, unit normal (v1 − v0) × (v2 − v0) and centroid of every triangle (every step for a
+    moving mesh, so compiled rather than a chain of numpy temporaries)."""
+    for t in range(v.shape[0]):
+        ax, ay, az = v[t, 1, 0] - v[t, 0, 0], v[t, 1, 1] - v[t, 0, 1], v[t, 1, 2] - v[t, 0, 2]
+        bx, by, bz = v[t, 2, 0] - v[t, 0, 0], v[t, 2, 1] - v[t, 0, 1], v[t, 2, 2] - v[t, 0, 2]
+        cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        double_area = math.sqrt(cx * cx + cy * cy + cz * cz)
+        areas[t] = 0.5 * double_area
+        inv = 1.0 / max(double_area, 1e-300)
+        normals[t, 0], normals[t, 1], normals[t, 2] = cx * inv, cy * inv, cz * inv
+        for d in range(3):
+            centroids[t, d] = (v[t, 0, d] + v[t, 1, d] + v[t, 2, d]) / 3.0
 
 
 def rotation_matrix(axis, angle_rad: float) -> np.ndarray:
@@ -45,6 +64,7 @@ class TriangleMesh:
         self.surface_omega = np.zeros(3)           # conveyor: W part
         self.surface_origin = np.zeros(3)
         self.motions: list = []                    # move/mesh fixes, in the order declared
+        self.areas = None
         self.track_stress = False                  # mesh/surface/stress: per-triangle forces
         self.triangle_force = np.zeros((len(v), 3))   # force of the particles on each triangle
         self.triangle_torque = np.zeros((len(v), 3))  # their torque about reference_point
@@ -57,13 +77,10 @@ class TriangleMesh:
 
     def update_geometry(self) -> None:
         self.version = getattr(self, "version", 0) + 1    # walls re-gather the triangles
-        e1 = self.vertices[:, 1] - self.vertices[:, 0]
-        e2 = self.vertices[:, 2] - self.vertices[:, 0]
-        cross = np.cross(e1, e2)
-        double_area = np.linalg.norm(cross, axis=1)
-        self.areas = 0.5 * double_area
-        self.normals = cross / np.maximum(double_area, 1e-300)[:, None]
-        self.centroids = self.vertices.mean(axis=1)
+        n = self.vertices.shape[0]
+        if getattr(self, "areas", None) is None or self.areas.shape[0] != n:
+            self.areas, self.normals, self.centroids = np.empty(n), np.empty((n, 3)), np.empty((n, 3))
+        _geometry(self.vertices, self.areas, self.normals, self.centroids)
 
     # -- placement (mesh/surface keywords, applied in the order given, as LIGGGHTS) ------
     def scale(self, factor: float) -> None:
