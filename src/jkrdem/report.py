@@ -110,23 +110,22 @@ def check_timestep(sim, first: bool) -> None:
         check_contact_time(sim, v_max)
 
 
-def hertz_time(sim, v_max: float) -> float:
-    """Hertz contact time of two of the smallest particles meeting at speed ``v_max``."""
+def _smallest_pair(sim):
+    """Coefficients, R* and m* of two of the smallest particles meeting."""
     s = sim.state
     i = int(np.argmin(s.radius))
     t = int(s.type[i]) - 1
-    c = sim.pair.coef[t, t]
-    R = 0.5 * float(s.radius[i])
-    m = 0.5 * float(s.mass[i])
+    return sim.pair.coef[t, t], 0.5 * float(s.radius[i]), 0.5 * float(s.mass[i])
+
+
+def hertz_time(sim, v_max: float) -> float:
+    """Hertz contact time of two of the smallest particles meeting at speed ``v_max``."""
+    c, R, m = _smallest_pair(sim)
     return 2.87 * (m * m / (R * c[C.E_STAR] ** 2 * v_max)) ** 0.2
 
 
 def check_contact_time(sim, v_max: float) -> None:
-    s = sim.state
-    i = int(np.argmin(s.radius))
-    t = int(s.type[i]) - 1
-    c = sim.pair.coef[t, t]
-    R = 0.5 * float(s.radius[i])
+    c, R, _ = _smallest_pair(sim)
     t_hertz = hertz_time(sim, v_max)
     sim.log(f"Hertz contact time at the current largest speed {v_max:.4g}: {t_hertz:.4g} "
              f"(time step = {100 * sim.dt / t_hertz:.3g}% of it)")
