@@ -28,9 +28,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -45,6 +43,7 @@ from jkrdem.io.lammps_data import SphereData, read_sphere_data, tile  # noqa: E4
 from jkrdem.walls import MeshSurface, MeshWall, PlaneWall, TriangleMesh, shapes  # noqa: E402
 import jkrdem.walls.mesh_wall as mesh_wall_module  # noqa: E402
 from workloads import DT, GAMMA, MODELS, SHIPPED_10K, SKIN  # noqa: E402
+from machine_info import machine  # noqa: E402
 
 TARGET_RATIO = 1.3
 MODEL = MODELS["jkr"]
@@ -167,22 +166,6 @@ def timed_run(sim, timers: Timers, steps: int) -> dict:
         row.update(candidate_rebuilds=timers.cand_calls,
                    candidates_ns_per_particle_step=timers.cand_s * per)
     return row
-
-
-def machine() -> dict:
-    cpu = ""
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
-                   if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True, cwd=HERE).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
-                           capture_output=True, text=True, cwd=HERE).stdout.strip()
-    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
-            "commit": commit + ("+dirty" if dirty else ""), "date": time.strftime("%Y-%m-%d %H:%M"),
-            "loadavg_start": os.getloadavg()[0]}
 
 
 def main(argv=None) -> dict:

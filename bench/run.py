@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import re
 import statistics
 import subprocess
@@ -30,6 +29,7 @@ sys.path.insert(0, str(HERE))
 import lammps_env  # noqa: E402
 import make_data  # noqa: E402
 from workloads import DATA_DIR  # noqa: E402
+from machine_info import machine  # noqa: E402
 
 SIZES = {"10k": "jkr-bed-10k.data", "100k": "jkr-bed-100k.data"}
 LOOP = re.compile(r"Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
@@ -178,19 +178,6 @@ def mesh(args, results):
                                 "ratio_median": r["ratio_median"],
                                 "cpu_ratio_median": r["cpu_ratio_median"]})
         print(proc.stdout.strip().splitlines()[-2], flush=True)
-
-
-def machine() -> dict:
-    cpu = ""
-    try:
-        cpu = next(line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo")
-                   if line.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                            text=True, cwd=HERE).stdout.strip()
-    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
-            "commit": commit, "date": time.strftime("%Y-%m-%d %H:%M")}
 
 
 def main(argv=None) -> dict:

@@ -14,8 +14,6 @@ from .args import choice, expect, integer, number
 _SURFACE_KEYS = ("type", "scale", "move", "rotate", "surface_vel", "surface_ang_vel", "verbose",
                  "heal", "precision", "curvature", "curvature_tolerant", "temperature")
 _STRESS_KEYS = _SURFACE_KEYS + ("stress", "reference_point", "wear")
-# accepted for compatibility: they change nothing here (said once)
-_NO_OP = {"verbose": 1, "heal": 1, "precision": 1, "curvature": 1, "curvature_tolerant": 1}
 
 
 def _vector(args, at, what):

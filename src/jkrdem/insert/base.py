@@ -183,11 +183,7 @@ class InsertFix(Fix):
             self._ninserted += k
             mass = float(s.mass[rows].sum())
             self._mass_inserted += mass
-            self._added(sim, rows)
-            if sim.pair is not None and sim.pair.coef is not None:
-                # JKR reach grows with the radius: a larger newcomer widens the list cutoff
-                sim.neighbor.reach = max(sim.neighbor.reach,
-                                         sim.pair.reach(float(s.radius.max())))
+            self._added(sim, rows)     # the step loop widens the JKR reach for newcomers
         if self.verbose:
             missed = f", {n - k} found no room" if k < n else ""
             sim.log(f"{self.id}: step {step}: inserted {k} particles (mass {mass:.6g}){missed}; "

@@ -64,7 +64,8 @@ class TriangleMesh:
         self.surface_omega = np.zeros(3)           # conveyor: W part
         self.surface_origin = np.zeros(3)
         self.motions: list = []                    # move/mesh fixes, in the order declared
-        self.areas = None
+        self.areas = None                          # geometry arrays, made by update_geometry
+        self.version = 0
         self.track_stress = False                  # mesh/surface/stress: per-triangle forces
         self.triangle_force = np.zeros((len(v), 3))   # force of the particles on each triangle
         self.triangle_torque = np.zeros((len(v), 3))  # their torque about reference_point
@@ -76,9 +77,9 @@ class TriangleMesh:
         return self.vertices.shape[0]
 
     def update_geometry(self) -> None:
-        self.version = getattr(self, "version", 0) + 1    # walls re-gather the triangles
+        self.version += 1     # walls re-gather the triangles
         n = self.vertices.shape[0]
-        if getattr(self, "areas", None) is None or self.areas.shape[0] != n:
+        if self.areas is None or self.areas.shape[0] != n:
             self.areas, self.normals, self.centroids = np.empty(n), np.empty((n, 3)), np.empty((n, 3))
         _geometry(self.vertices, self.areas, self.normals, self.centroids)
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.errors import InputError
+from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 from .mesh import TriangleMesh, _cross, rotation_matrix
 
@@ -23,7 +23,6 @@ class MoveMesh(Fix):
                  period: float = 1.0, amplitude=(0.0, 0.0, 0.0), group: str = "all"):
         super().__init__(id, group)
         if style not in STYLES:
-            from ..core.errors import unknown
             raise unknown("move/mesh style", style, STYLES)
         if style != "linear" and period == 0.0:
             raise InputError(f"move/mesh {style}: period must be nonzero", token="period")
