@@ -23,6 +23,7 @@ from .core.state import ParticleState
 from .core.units import get_units
 from .integrate import kernels
 from .integrate.fixes import Fix
+from .integrate.plan import StepPlan, plan_step
 from .neighbor import NeighborList
 from .parallel import ThreadAdvisor
 from . import report
@@ -85,6 +86,9 @@ class Simulation:
         self._layout_seen = -1
         self._report_pending = False
         self.coarse_graining = 1.0   # ``coarsegraining ℓ``: inserted radii and skin are scaled by ℓ
+        self.step_plan = StepPlan()  # which passes the integrator fuses (integrate/plan.py)
+        self.moved_hint = None       # this step's displacement test, when the drift did it
+        self.bad_hint = None         # bad particles this step, when the drift counted them
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
@@ -147,12 +151,38 @@ class Simulation:
         """``pair_style gran model ...``: the particle–particle contact model."""
         self.pair = PairInteraction(model)
 
-    def set_neighbor(self, skin: float) -> None:
-        """``neighbor skin bin``. The list object (and the contact history it holds) stays: a new
-        skin only takes effect at the next build, which carries the history over."""
-        if skin < 0:
+    def set_neighbor(self, skin: float, style: str | None = None) -> None:
+        """``neighbor skin bin|multi``. The list object (and the contact history it holds) stays:
+        a new skin only takes effect at the next build, which carries the history over.
+
+        ``bin`` (and ``nsq``) split the particles into size collections by themselves when the
+        largest radius is more than twice the smallest (``neighbor/collections.py``); ``multi``
+        keeps the collections set by :meth:`set_neighbor_collections` (size-based by default).
+        None keeps the style."""
+        if not skin >= 0:
             raise InputError(f"neighbor skin must be >= 0, got {skin}")
         self.neighbor.skin = float(skin)
+        if style is not None:
+            if style not in ("bin", "multi", "nsq"):
+                raise unknown("neighbor style", style, ("bin", "multi", "nsq"))
+            if style != "multi":
+                from .neighbor.collections import CollectionSpec
+                self.neighbor.collections = CollectionSpec()
+            self.neighbor.style = "multi" if style == "multi" else "bin"
+
+    def set_neighbor_collections(self, *, interval=None, types=None) -> None:
+        """``neigh_modify collection/interval N d1 ... dN`` (``interval``: diameter bounds,
+        ascending; a particle belongs to the first at least its diameter) or
+        ``collection/type N ...`` (``types``: one list of atom types per collection); both need
+        ``set_neighbor(skin, "multi")`` first, as in LAMMPS."""
+        from .neighbor.collections import CollectionSpec
+        if (interval is None) == (types is None):
+            raise InputError("give either interval or types for the neighbour collections")
+        if self.neighbor.style != "multi":
+            raise InputError("neighbour collections need the 'multi' neighbor style first "
+                             "(neighbor SKIN multi), as in LAMMPS")
+        self.neighbor.collections = (CollectionSpec.interval(interval) if interval is not None
+                                     else CollectionSpec.types(types))
 
     def set_neighbor_schedule(self, every: int | None = None, delay: int | None = None,
                               check: bool | None = None) -> None:
@@ -318,6 +348,8 @@ class Simulation:
                 else:
                     for _ in range(steps):
                         self._advance()
+                self.bad_hint = None
+                self._check_state()      # the last kick has not been checked by a drift
                 report.end_of_run_checks(self)
                 for fix in list(self.fixes.values()):
                     fix.end_of_run(self)
@@ -389,6 +421,7 @@ class Simulation:
             self.pair.setup(self)
         for fix in self.fixes.values():
             fix.setup(self)
+        self.step_plan = plan_step(self)
         self._particles_changed()
         if not self._can_resume():
             self.neighbor.build(self.state, self.box)
@@ -424,13 +457,14 @@ class Simulation:
             advice = self._advisor.poll()
             if advice is not None and advice != numba.get_num_threads():
                 numba.set_num_threads(advice)
+        self.moved_hint = self.bad_hint = None
         for fix in self.fixes.values():
             fix.initial_integrate(self)
         for fix in self.fixes.values():
             fix.pre_exchange(self)
         if self.state.layout_version != self._layout_seen:
             self._particles_changed()
-        if self.neighbor.needs_rebuild(self.state):
+        if self.neighbor.needs_rebuild(self.state, self.moved_hint):
             self.neighbor.build(self.state, self.box)
         self._compute_forces(update=True)
         for fix in self.fixes.values():
@@ -447,6 +481,8 @@ class Simulation:
     def _check_state(self) -> None:
         s = self.state
         box = self.box
+        if self.bad_hint == 0:
+            return      # the drift checked every particle
         i, why = kernels.first_bad(s.x, s.v, s.omega, box.lo, box.hi, box.fixed)
         if i < 0:
             return

@@ -64,8 +64,7 @@ def test_compatibility_commands_note_once():
                     "comm_modify vel yes", "processors * * 1", "processors 1 1 1",
                     "neigh_modify delay 0 every 1 check yes", "neigh_modify delay 0")
     assert sim.messages == [
-        "note: 'atom_modify' has no effect in jkrdem (particles are always found by id and "
-        "sorted at every neighbour rebuild)",
+        "note: 'atom_modify map' has no effect in jkrdem (particles are always found by id)",
         "note: 'newton' has no effect in jkrdem (single process: every contact is computed once "
         "and acts on both particles)",
         "note: 'communicate' has no effect in jkrdem (single process; ghost velocities are "

@@ -51,14 +51,21 @@ def cmd_atom_modify(runner, args):
         if key == "map":
             expect(args[i + 1:i + 2], 1, "atom_modify map array|hash|yes")
             choice(args[i + 1], ("array", "hash", "yes"), "atom_modify map style")
+            runner.note("atom_modify map", "note: 'atom_modify map' has no effect in jkrdem "
+                        "(particles are always found by id)")
             i += 2
         else:
             expect(args[i + 1:i + 3], 2, "atom_modify sort Nfreq binsize")
-            integer(args[i + 1], "the sort interval Nfreq")
+            every = integer(args[i + 1], "the sort interval Nfreq")
+            if every < 0:
+                raise InputError(f"atom_modify sort Nfreq must be >= 0, got {every}",
+                                 token=args[i + 1])
             number(args[i + 2], "the sort bin size")
+            runner.sim.neighbor.sort_every = every
+            runner.note("atom_modify sort", "note: atom_modify sort: particles are sorted by "
+                        "the finest neighbour grid at the next list build after every Nfreq "
+                        "steps (0: never); the bin size is not used")
             i += 3
-    runner.note("atom_modify", "note: 'atom_modify' has no effect in jkrdem (particles are always "
-                "found by id and sorted at every neighbour rebuild)")
 
 
 def cmd_newton(runner, args):
@@ -113,9 +120,18 @@ def cmd_processors(runner, args):
 
 def cmd_neigh_modify(runner, args):
     allowed = ("delay", "every", "check", "once", "one", "page", "binsize",
-               "contact_distance_factor")
+               "contact_distance_factor", "collection/interval", "collection/type")
     settings = {}
-    for key, value in keyword_pairs(args, allowed, "neigh_modify keyword"):
+    i = 0
+    while i < len(args):
+        key = choice(args[i], allowed, "neigh_modify keyword")
+        if key.startswith("collection/"):
+            i = _collections(runner, key, args, i + 1)
+            continue
+        if i + 1 >= len(args):
+            raise InputError(f"keyword '{key}' needs a value", token=key)
+        value = args[i + 1]
+        i += 2
         if key in ("check", "once"):
             settings[key] = yes_no(value, f"neigh_modify {key}")
         elif key in ("delay", "every", "one", "page"):
@@ -133,6 +149,51 @@ def cmd_neigh_modify(runner, args):
         runner.note("neigh_modify " + " ".join(ignored),
                     f"note: neigh_modify {', '.join(ignored)} has no effect in jkrdem (one process, "
                     "lists sized automatically)")
+
+
+def _collections(runner, key, args, i):
+    """``collection/interval N d1 ... dN`` or ``collection/type N types1 ... typesN`` (each a
+    comma list of types or ranges, 1*3); as LAMMPS, only with ``neighbor SKIN multi``."""
+    from ..neighbor.collections import CollectionSpec
+    usage = f"neigh_modify {key} N " + ("d1 ... dN" if key.endswith("interval") else
+                                         "types1 ... typesN")
+    expect(args[i:i + 1], 1, usage)
+    n = integer(args[i], f"the number of collections of {key}")
+    if n < 1:
+        raise InputError(f"{key} needs N >= 1 collections, got {n}", token=args[i])
+    values = args[i + 1:i + 1 + n]
+    if len(values) != n:
+        raise InputError(f"{key} {n} needs {n} values after N, got {len(values)}",
+                         token=args[i])
+    if runner.sim.neighbor.style != "multi":
+        raise InputError(f"neigh_modify {key} needs 'neighbor SKIN multi' first (as LAMMPS)",
+                         token=key)
+    if key.endswith("interval"):
+        runner.sim.set_neighbor_collections(
+            interval=[number(v, "a collection/interval bound (a diameter)") for v in values])
+    else:
+        sets = []
+        for tok in values:
+            types = []
+            for part in tok.split(","):
+                lo, hi = _type_range(runner, part)
+                types.extend(range(lo, hi + 1))
+            sets.append(types)
+        runner.sim.set_neighbor_collections(types=sets)
+    return i + 1 + n
+
+
+def _type_range(runner, tok):
+    ntypes = max(runner.sim.ntypes, 1)
+    if "*" in tok:
+        a, b = tok.split("*", 1)
+        lo = integer(a, "an atom type") if a else 1
+        hi = integer(b, "an atom type") if b else ntypes
+    else:
+        lo = hi = integer(tok, "an atom type")
+    if lo < 1 or hi < lo:
+        raise InputError(f"bad atom type range '{tok}'", token=tok)
+    return lo, hi
 
 
 def cmd_boundary(runner, args):
@@ -190,14 +251,17 @@ def cmd_create_box(runner, args):
 
 
 def cmd_neighbor(runner, args):
-    expect(args, 2, "neighbor skin bin")
+    expect(args, 2, "neighbor skin bin|multi|nsq")
     skin = number(args[0], "the neighbour skin distance")
-    choice(args[1], ("bin",), "neighbor style")
+    style = choice(args[1], ("bin", "multi", "nsq"), "neighbor style")
+    if style == "nsq":
+        runner.note("neighbor nsq", "note: 'neighbor ... nsq' builds the list with cell grids "
+                    "as 'bin' does (same pairs, O(N))")
     cg = runner.sim.coarse_graining
     if cg != 1.0 and skin >= 0:
         # coarse-graining scales the skin (spec §8), whether it came before or after this line
         runner.sim.log(f"neighbor: skin {skin:g} x coarsegraining {cg:g} = {skin * cg:g}")
-    runner.sim.set_neighbor(skin * cg)
+    runner.sim.set_neighbor(skin * cg, style)
 
 
 def cmd_soft_particles(runner, args):

@@ -25,8 +25,13 @@ from ..core.errors import InputError
 
 FORMAT = "jkrdem-restart"
 FORMAT_VERSION = 1
-_NEIGHBOR_ARRAYS = ("start", "j", "image", "hist", "shifts", "x_ref", "_saved_ids")
-_NEIGHBOR_SCALARS = ("skin", "reach", "every", "delay", "check", "builds", "_steps_since_build")
+# the sort schedule and the adapted cell sizes decide the order of the next list's entries, so
+# a continued run sums its forces in the same order (bit-identical); files written before they
+# existed read with the defaults
+_NEIGHBOR_ARRAYS = ("start", "j", "image", "hist", "shifts", "x_ref", "_saved_ids",
+                    "_cell_factor")
+_NEIGHBOR_SCALARS = ("skin", "reach", "every", "delay", "check", "builds", "_steps_since_build",
+                     "sort_every", "_steps_since_sort")
 
 
 def write_restart(sim, path: str | Path) -> None:
@@ -68,6 +73,9 @@ def write_restart(sim, path: str | Path) -> None:
             nl.create_dataset(name.lstrip("_"), data=getattr(sim.neighbor, name, np.zeros(0)))
         for name in _NEIGHBOR_SCALARS:
             nl.attrs[name.lstrip("_")] = getattr(sim.neighbor, name)
+        spec = sim.neighbor.collections
+        nl.attrs["collections"] = json.dumps([sim.neighbor.style, spec.mode, list(spec.bounds),
+                                              [list(t) for t in spec.type_sets]])
         fixes = h.create_group("fixes")
         for fix_id, fix in sim.fixes.items():
             _write_fix_state(fixes, fix_id, type(fix).__name__, fix.state_dict())
@@ -120,10 +128,17 @@ def read_restart(sim, path: str | Path) -> None:
             sim.set_pair_model(str(a["pair_model"]))
         nl = NeighborList(float(h["neighbor"].attrs["skin"]))
         for name in _NEIGHBOR_ARRAYS:
-            setattr(nl, name, h["neighbor"][name.lstrip("_")][()])
+            if name.lstrip("_") in h["neighbor"]:
+                setattr(nl, name, h["neighbor"][name.lstrip("_")][()])
         for name in _NEIGHBOR_SCALARS:
-            value = h["neighbor"].attrs[name.lstrip("_")]
-            setattr(nl, name, value.item() if hasattr(value, "item") else value)
+            if name.lstrip("_") in h["neighbor"].attrs:
+                value = h["neighbor"].attrs[name.lstrip("_")]
+                setattr(nl, name, value.item() if hasattr(value, "item") else value)
+        if "collections" in h["neighbor"].attrs:
+            from ..neighbor.collections import CollectionSpec
+            style, mode, bounds, sets = json.loads(h["neighbor"].attrs["collections"])
+            nl.style = style
+            nl.collections = CollectionSpec(mode, tuple(bounds), tuple(map(tuple, sets)))
         nl._layout_built = sim.state.layout_version
         sim.neighbor = nl
         sim.step, sim.time, sim.dt = int(a["step"]), float(a["time"]), float(a["dt"])

@@ -1,33 +1,70 @@
-"""Cell grid and the half Verlet list built from it (numba, O(N)).
+"""Cell grids and the half Verlet list built from them (numba, one pass, O(N)).
 
-Particles are sorted by cell before the build, so each cell is a contiguous index range and
-the list walks memory in order. A pair (i, j) is stored once, under i < j, with the periodic
-image that brings j next to i encoded as 0..26 (see ``image_shifts``).
+Particles are split into size *collections* (``collections.py``); each collection has its own
+cell grid, sized by its own largest particle, so a small sphere never scans cells sized for the
+largest one (the multi-collection idea of LAMMPS ``neighbor multi``, Shire, Hanley & Stratford,
+Comp. Part. Mech. 2021). One collection is the classic single grid.
+
+The cells of all grids are numbered collection by collection and the particles counting-sorted
+by that number (``members``; ``pos`` is each particle's place in it). A pair is listed once,
+under the particle that comes first in ``members``: so a particle scans only its own and the
+larger collections, skips cells numbered below its own, and in its own cell only the members
+after it. That is the half stencil, for any grid shape and with periodic wrap-around.
+
+Each particle scans the cells that the box ``x ± (r_i + r_max(b) + extra)`` overlaps in the grid
+of collection ``b`` — 1 to 3 cells per axis — and the per-thread chunks write their entries in
+one pass into regions sized from the previous build (a region that overflows is rescanned with
+its exact size, which the first pass counted). The list is CSR by row ``i`` with the periodic
+image that brings ``j`` next to ``i`` encoded as 0..26 (see ``image_shifts``).
 """
+import math
+
 import numpy as np
 from numba import njit, prange
 
 
-@njit(cache=True)
-def _coord(v, lo, inv_size, ncell):
-    c = int((v - lo) * inv_size)
+@njit(cache=True, inline="always")
+def _cell_coord(v, lo, inv_size, n):
+    c = int(math.floor((v - lo) * inv_size))
     if c < 0:
         return 0
-    if c >= ncell:
-        return ncell - 1
+    if c >= n:
+        return n - 1
     return c
 
 
 @njit(cache=True, parallel=True)
-def cell_of(x, lo, inv_size, ncell):
-    """Linear cell index of every particle (out-of-grid positions are clamped to the edge)."""
+def global_cells(x, coll, lo, inv_size, ncell, offset):
+    """Global cell number of every particle in its collection's grid (positions outside a grid
+    are clamped to its edge cells)."""
     out = np.empty(x.shape[0], dtype=np.int64)
     for i in prange(x.shape[0]):
-        cx = _coord(x[i, 0], lo[0], inv_size[0], ncell[0])
-        cy = _coord(x[i, 1], lo[1], inv_size[1], ncell[1])
-        cz = _coord(x[i, 2], lo[2], inv_size[2], ncell[2])
-        out[i] = (cz * ncell[1] + cy) * ncell[0] + cx
+        b = coll[i]
+        cx = _cell_coord(x[i, 0], lo[0], inv_size[b, 0], ncell[b, 0])
+        cy = _cell_coord(x[i, 1], lo[1], inv_size[b, 1], ncell[b, 1])
+        cz = _cell_coord(x[i, 2], lo[2], inv_size[b, 2], ncell[b, 2])
+        out[i] = offset[b] + (cz * ncell[b, 1] + cy) * ncell[b, 0] + cx
     return out
+
+
+@njit(cache=True)
+def counting_sort(cell, ncells):
+    """(cell_start[ncells + 1], members, pos): particles ordered by cell, stable, O(N + cells)."""
+    n = cell.shape[0]
+    cell_start = np.zeros(ncells + 1, dtype=np.int64)
+    for i in range(n):
+        cell_start[cell[i] + 1] += 1
+    for c in range(ncells):
+        cell_start[c + 1] += cell_start[c]
+    fill = cell_start[:-1].copy()
+    members = np.empty(n, dtype=np.int64)
+    pos = np.empty(n, dtype=np.int64)
+    for i in range(n):
+        p = fill[cell[i]]
+        members[p] = i
+        pos[i] = p
+        fill[cell[i]] = p + 1
+    return cell_start, members, pos
 
 
 @njit(cache=True, parallel=True)
@@ -44,91 +81,168 @@ def wrap_periodic(x, image, lo, length, periodic):
 
 def image_shifts(length, periodic):
     """Shift vector for each image code (sx+1)*9 + (sy+1)*3 + (sz+1)."""
-    s = np.zeros((27, 3))
-    for sx in (-1, 0, 1):
-        for sy in (-1, 0, 1):
-            for sz in (-1, 0, 1):
-                s[(sx + 1) * 9 + (sy + 1) * 3 + (sz + 1)] = np.array([sx, sy, sz]) * length * periodic
-    return s
+    s = np.array([[sx, sy, sz] for sx in (-1, 0, 1) for sy in (-1, 0, 1) for sz in (-1, 0, 1)],
+                 dtype=np.float64)
+    return s * (length * periodic)
 
 
 @njit(cache=True, inline="always")
-def _neighbor_cell(c, o, n, periodic):
-    """Cell coordinate c+o, or -1 when outside a non-periodic grid or a duplicate of an
-    already visited periodic cell (grids of one or two cells)."""
-    cn = c + o
+def _cell_range(v, cut, lo, inv_size, n, periodic):
+    """First and last (unwrapped) cell along one axis that [v - cut, v + cut] overlaps; on a
+    periodic axis a range as long as the grid becomes the whole grid, visited once."""
+    a = int(math.floor((v - cut - lo) * inv_size))
+    b = int(math.floor((v + cut - lo) * inv_size))
     if periodic:
-        if n == 1 and o != 0:
-            return -1
-        if n == 2 and o == -1:
-            return -1
-        return cn % n
-    if cn < 0 or cn >= n:
-        return -1
-    return cn
+        if b - a + 1 >= n:
+            return 0, n - 1
+        return a, b
+    return max(0, min(a, n - 1)), max(0, min(b, n - 1))
+
+
+@njit(cache=True, inline="always")
+def _wrap(c, n):
+    """c mod n for c in [-n, 2n) without a division (ranges reach one cell beyond the grid)."""
+    if c < 0:
+        return c + n
+    if c >= n:
+        return c - n
+    return c
+
+
+@njit(cache=True)
+def _scan_rows(r0, r1, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset, cell_start,
+               members, pos, periodic, length, counts, out_j, out_image, k, end, stats):
+    """Entries of rows r0..r1-1 written from ``k`` on (only while below ``end``; counted
+    always). Returns the position after the last entry counted. ``stats[b]`` counts the cells
+    visited and the particles tested in the grid of collection ``b`` (how well its cell size
+    fits the local density)."""
+    ncoll = rmax.shape[0]
+    half0, half1, half2 = 0.5 * length[0], 0.5 * length[1], 0.5 * length[2]
+    for i in range(r0, r1):
+        xi0, xi1, xi2 = x[i, 0], x[i, 1], x[i, 2]
+        ri = radius[i]
+        a = coll[i]
+        own = -1
+        first_in_own = pos[i] + 1
+        start_k = k
+        for b in range(a, ncoll):
+            cut = ri + rmax[b] + extra
+            x0, x1 = _cell_range(xi0, cut, lo[0], inv_size[b, 0], ncell[b, 0], periodic[0])
+            y0, y1 = _cell_range(xi1, cut, lo[1], inv_size[b, 1], ncell[b, 1], periodic[1])
+            z0, z1 = _cell_range(xi2, cut, lo[2], inv_size[b, 2], ncell[b, 2], periodic[2])
+            nx, ny, nz = ncell[b, 0], ncell[b, 1], ncell[b, 2]
+            if b == a:
+                own = offset[a] + ((_cell_coord(xi2, lo[2], inv_size[a, 2], nz) * ny
+                                    + _cell_coord(xi1, lo[1], inv_size[a, 1], ny)) * nx
+                                   + _cell_coord(xi0, lo[0], inv_size[a, 0], nx))
+            for cz in range(z0, z1 + 1):
+                z = _wrap(cz, nz)
+                for cy in range(y0, y1 + 1):
+                    row = offset[b] + (z * ny + _wrap(cy, ny)) * nx
+                    for cx in range(x0, x1 + 1):
+                        gc = row + _wrap(cx, nx)
+                        p0 = cell_start[gc]
+                        if b == a:
+                            if gc < own:
+                                continue
+                            if gc == own:
+                                p0 = first_in_own
+                        p1 = cell_start[gc + 1]
+                        stats[b, 0] += 1
+                        stats[b, 1] += p1 - p0
+                        for p in range(p0, p1):
+                            j = members[p]
+                            code = 13
+                            d0 = xi0 - x[j, 0]
+                            d1 = xi1 - x[j, 1]
+                            d2 = xi2 - x[j, 2]
+                            if periodic[0]:
+                                if d0 > half0:
+                                    d0 -= length[0]
+                                    code -= 9
+                                elif d0 < -half0:
+                                    d0 += length[0]
+                                    code += 9
+                            if periodic[1]:
+                                if d1 > half1:
+                                    d1 -= length[1]
+                                    code -= 3
+                                elif d1 < -half1:
+                                    d1 += length[1]
+                                    code += 3
+                            if periodic[2]:
+                                if d2 > half2:
+                                    d2 -= length[2]
+                                    code -= 1
+                                elif d2 < -half2:
+                                    d2 += length[2]
+                                    code += 1
+                            c = ri + radius[j] + extra
+                            if d0 * d0 + d1 * d1 + d2 * d2 < c * c:
+                                if k < end:
+                                    out_j[k] = j
+                                    out_image[k] = code
+                                k += 1
+        counts[i] = k - start_k
+    return k
 
 
 @njit(cache=True, parallel=True)
-def _scan(x, radius, cells, cell_start, ncell, periodic, length, extra, counts, nl_start,
-          nl_j, nl_image, fill):
-    n = x.shape[0]
-    for i in prange(n):
-        c = cells[i]
-        cx = c % ncell[0]
-        cy = (c // ncell[0]) % ncell[1]
-        cz = c // (ncell[0] * ncell[1])
-        k = nl_start[i] if fill else 0
-        cnt = 0
-        for oz in range(-1, 2):
-            z = _neighbor_cell(cz, oz, ncell[2], periodic[2])
-            if z < 0:
-                continue
-            for oy in range(-1, 2):
-                y = _neighbor_cell(cy, oy, ncell[1], periodic[1])
-                if y < 0:
-                    continue
-                for ox in range(-1, 2):
-                    xx = _neighbor_cell(cx, ox, ncell[0], periodic[0])
-                    if xx < 0:
-                        continue
-                    nc = (z * ncell[1] + y) * ncell[0] + xx
-                    for j in range(cell_start[nc], cell_start[nc + 1]):
-                        if j <= i:
-                            continue
-                        code = 13
-                        dsq = 0.0
-                        for d in range(3):
-                            dd = x[i, d] - x[j, d]
-                            if periodic[d]:
-                                s = -np.round(dd / length[d])
-                                dd += s * length[d]
-                                code += int(s) * (9 if d == 0 else (3 if d == 1 else 1))
-                            dsq += dd * dd
-                        cut = radius[i] + radius[j] + extra
-                        if dsq < cut * cut:
-                            if fill:
-                                nl_j[k] = j
-                                nl_image[k] = code
-                                k += 1
-                            cnt += 1
-        counts[i] = cnt
+def _scan_chunks(bounds, base, cap, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset,
+                 cell_start, members, pos, periodic, length, counts, out_j, out_image, used,
+                 stats):
+    for ch in prange(bounds.shape[0] - 1):
+        k = _scan_rows(bounds[ch], bounds[ch + 1], x, radius, coll, rmax, extra, lo, inv_size,
+                       ncell, offset, cell_start, members, pos, periodic, length, counts,
+                       out_j, out_image, base[ch], base[ch] + cap[ch], stats[ch])
+        used[ch] = k - base[ch]
 
 
-def build_half_list(x, radius, cells, cell_start, ncell, periodic, length, extra):
-    """CSR half list (start, j, image) of pairs closer than r_i + r_j + extra."""
+@njit(cache=True, parallel=True)
+def _compact(bounds, base, used, start, buf_j, buf_image, nl_j, nl_image):
+    for ch in prange(bounds.shape[0] - 1):
+        dst = start[bounds[ch]]
+        src = base[ch]
+        for m in range(used[ch]):
+            nl_j[dst + m] = buf_j[src + m]
+            nl_image[dst + m] = buf_image[src + m]
+
+
+def build_half_list(x, radius, grids, cell_start, members, pos, periodic, length, extra,
+                    nchunks, per_row_guess):
+    """CSR half list (start, j, image) of pairs closer than r_i + r_j + extra, and per
+    collection the cells visited and particles tested in its grid (ncoll, 2).
+
+    ``grids``: the :class:`~jkrdem.neighbor.collections.Grids` the particles were sorted into;
+    ``per_row_guess``: expected entries per row (the last build's), which sizes the chunks'
+    regions so the one pass fits."""
     n = x.shape[0]
+    nchunks = max(1, min(nchunks, n))
+    bounds = (np.arange(nchunks + 1, dtype=np.int64) * n) // nchunks
+    rows = np.diff(bounds)
+    cap = (rows * (1.25 * per_row_guess) + 64).astype(np.int64)
     counts = np.zeros(n, dtype=np.int64)
+    used = np.zeros(nchunks, dtype=np.int64)
+    periodic = np.ascontiguousarray(periodic, dtype=np.bool_)
+    length = np.ascontiguousarray(length, dtype=np.float64)
+    args = (x, radius, grids.coll, grids.rmax, float(extra), grids.lo, grids.inv_size, grids.ncell,
+            grids.offset, cell_start, members, pos, periodic, length, counts)
+    for _ in range(2):
+        base = np.zeros(nchunks, dtype=np.int64)
+        base[1:] = np.cumsum(cap)[:-1]
+        buf_j = np.empty(int(cap.sum()), dtype=np.int32)
+        buf_image = np.empty(buf_j.shape[0], dtype=np.int8)
+        stats = np.zeros((nchunks, grids.count, 2), dtype=np.int64)
+        _scan_chunks(bounds, base, cap, *args, buf_j, buf_image, used, stats)
+        if np.all(used <= cap):
+            break
+        cap = used.copy()       # the first pass counted every chunk exactly
     start = np.zeros(n + 1, dtype=np.int64)
-    empty_i = np.zeros(0, dtype=np.int32)
-    empty_b = np.zeros(0, dtype=np.int8)
-    _scan(x, radius, cells, cell_start, ncell, periodic, length, extra, counts, start,
-          empty_i, empty_b, False)
     np.cumsum(counts, out=start[1:])
     nl_j = np.empty(start[-1], dtype=np.int32)
     nl_image = np.empty(start[-1], dtype=np.int8)
-    _scan(x, radius, cells, cell_start, ncell, periodic, length, extra, counts, start,
-          nl_j, nl_image, True)
-    return start, nl_j, nl_image
+    _compact(bounds, base, used, start, buf_j, buf_image, nl_j, nl_image)
+    return start, nl_j, nl_image, stats.sum(axis=0)
 
 
 @njit(cache=True, parallel=True)

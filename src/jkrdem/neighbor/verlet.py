@@ -2,6 +2,7 @@
 moved more than half the skin; contact history is carried across every rebuild by id."""
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from ..contact.history import FLIP_ON_SWAP, HIST_LEN
@@ -9,8 +10,9 @@ from ..core.box import Box
 from ..core.errors import InputError, SimulationError
 from ..core.state import ParticleState
 from . import carry, cells
+from .collections import CollectionSpec, Grids, adapt_cell_factors, make_grids
 
-_MAX_CELLS = 4_000_000   # beyond this the grid is coarsened (a tall, nearly empty box)
+SORT_EVERY = 1000        # steps between spatial sorts of the particles (LAMMPS atom_modify sort)
 
 
 class NeighborList:
@@ -20,7 +22,9 @@ class NeighborList:
     it must be set before a build. ``hist`` holds one history row per list entry.
     ``every``/``delay``/``check`` are LAMMPS' ``neigh_modify``: consider a rebuild every N steps
     and not before ``delay`` steps since the last one, and with ``check`` only if some particle
-    moved more than skin/2.
+    moved more than skin/2. ``collections`` says how particles are split into size
+    collections (``collections.py``); ``sort_every`` how many steps pass between spatial sorts of
+    the particle arrays (0: never; LAMMPS ``atom_modify sort``), done at the next build after.
     """
 
     def __init__(self, skin: float, hist_len: int = HIST_LEN):
@@ -42,7 +46,13 @@ class NeighborList:
         self.delay = 0
         self.check = True
         self.builds = 0
+        self.collections = CollectionSpec()
+        self.style = "bin"
+        self.sort_every = SORT_EVERY
+        self.grids: Grids | None = None
+        self._cell_factor = np.ones(0)   # cell edge / cutoff per collection, adapted per build
         self._steps_since_build = 0
+        self._steps_since_sort = -1     # -1: never sorted, so the first build sorts
         self._layout_built = -1
 
     @property
@@ -53,8 +63,11 @@ class NeighborList:
         """Rebuild at the next check whatever the displacements (particle sizes changed)."""
         self._forced = True
 
-    def needs_rebuild(self, state: ParticleState) -> bool:
-        """Called once per step, after the drift."""
+    def needs_rebuild(self, state: ParticleState, moved: bool | None = None) -> bool:
+        """Called once per step, after the drift; ``moved``: the displacement test, when the
+        drift did it already (``integrate/plan.py``)."""
+        if self._steps_since_sort >= 0:
+            self._steps_since_sort += 1
         if state.layout_version != self._layout_built or getattr(self, "_forced", False):
             self._forced = False
             return True   # rows were added, removed or reordered: indices are stale
@@ -63,10 +76,12 @@ class NeighborList:
             return False
         if not self.check:
             return True
+        if moved is not None:
+            return bool(moved)
         return bool(cells.moved_beyond(state.x, self.x_ref, 0.5 * self.skin))
 
     def build(self, state: ParticleState, box: Box) -> None:
-        """Wrap, spatially sort, rebuild the list and carry the history over."""
+        """Wrap, sort spatially when due, rebuild the list and carry the history over."""
         n = state.n
         old = self._collect_by_saved_ids()
         periodic = box.periodic
@@ -74,16 +89,23 @@ class NeighborList:
         box.shrink_wrap(state.x, state.radius)
         rmax = float(state.radius.max()) if n else 0.0
         extra = self.reach + self.skin
-        cutoff = 2.0 * rmax + extra
-        self._check_periodic_size(box, periodic, cutoff)
-        lo, ncell, inv_size = self._grid(box, cutoff)
-        cell = cells.cell_of(state.x, lo, inv_size, ncell)
-        order = np.argsort(cell, kind="stable")
-        state.permute(order)
-        cell = cell[order]
-        cell_start = np.searchsorted(cell, np.arange(int(np.prod(ncell)) + 1)).astype(np.int64)
-        self.start, self.j, self.image = cells.build_half_list(
-            state.x, state.radius, cell, cell_start, ncell, periodic, box.length, extra)
+        self._check_periodic_size(box, periodic, 2.0 * rmax + extra)
+        grids = make_grids(self.collections, state.radius, state.type, box.lo, box.length, extra,
+                           self._cell_factor)
+        if self.sort_every > 0 and (self._steps_since_sort < 0
+                                    or self._steps_since_sort >= self.sort_every):
+            self._sort(state, grids)
+        gcell = cells.global_cells(state.x, grids.coll, grids.lo, grids.inv_size, grids.ncell,
+                                   grids.offset)
+        cell_start, members, pos = cells.counting_sort(gcell, grids.total_cells)
+        per_row = self.n_pairs / max(1, self.start.shape[0] - 1) if self.builds else 8.0
+        self.start, self.j, self.image, stats = cells.build_half_list(
+            state.x, state.radius, grids, cell_start, members, pos, periodic, box.length, extra,
+            numba.get_num_threads(), per_row)
+        self.grids = grids
+        self._cell_factor = adapt_cell_factors(
+            self._cell_factor if self._cell_factor.shape[0] == grids.count
+            else np.ones(grids.count), stats)
         self.hist = np.zeros((self.n_pairs, self.hist_len))
         keys, rows, low_first = old
         found = carry.restore(self.start, self.j, state.id, keys, rows, low_first, self.flip,
@@ -99,6 +121,15 @@ class NeighborList:
         self._saved_ids = state.id.copy()
         self._steps_since_build = 0
         self.builds += 1
+
+    def _sort(self, state: ParticleState, grids: Grids) -> None:
+        """Order the particles by cell of the finest grid, so neighbours sit close in memory."""
+        fine = cells.global_cells(state.x, np.zeros(state.n, dtype=np.int64), grids.lo,
+                                  grids.inv_size[:1], grids.ncell[:1], grids.offset[:2])
+        order = cells.counting_sort(fine, int(grids.offset[1]))[1]
+        state.permute(order)
+        grids.coll = grids.coll[order]
+        self._steps_since_sort = 0
 
     def _collect_by_saved_ids(self):
         """Active contacts of the current list, named by the ids saved at its build (rows may
@@ -117,13 +148,3 @@ class NeighborList:
                     f"the neighbour cutoff {cutoff:g} (largest diameter + skin + JKR reach); "
                     "enlarge the box or reduce the skin")
 
-    @staticmethod
-    def _grid(box: Box, cutoff: float):
-        length = box.length
-        size = max(cutoff, 1e-300)
-        ncell = np.maximum(1, np.floor(length / size)).astype(np.int64)
-        while np.prod(ncell) > _MAX_CELLS:
-            size *= 1.26
-            ncell = np.maximum(1, np.floor(length / size)).astype(np.int64)
-        inv_size = ncell / length
-        return box.lo.copy(), ncell, inv_size
