@@ -3,7 +3,11 @@ forces. Each has an ID, a group and hooks the step loop calls in order:
 ``initial_integrate`` → ``pre_exchange`` (insertion: add particles before the neighbour check)
 → (neighbours, contact forces) → ``post_force`` → ``final_integrate`` → ``end_of_step``.
 A fix with state that must survive a restart (moved mesh, random streams, insertion counters)
-returns it from ``state_dict`` and takes it back in ``load_state``."""
+returns it from ``state_dict`` and takes it back in ``load_state``.
+
+Two declarations let the step plan (``plan.py``) fuse passes: ``moves_particles`` (a fix that
+overrides ``initial_integrate`` is taken to move particles unless it says False) and
+``adds_force_only`` (a ``post_force`` that only adds forces, never reads or overwrites them)."""
 from __future__ import annotations
 
 import numpy as np
@@ -69,21 +73,45 @@ class Fix:
 
 
 class NVESphere(Fix):
-    """Velocity Verlet of positions, velocities and angular velocities (``fix nve/sphere``)."""
+    """Velocity Verlet of positions, velocities and angular velocities (``fix nve/sphere``).
+    The step plan (``plan.py``) may fold the neighbour displacement test into the drift, and
+    gravity and the state check into the kick."""
+
+    moves_particles = True
 
     def initial_integrate(self, sim) -> None:
         s = sim.state
+        bit = sim.group_bit(self.group)
+        if sim.step_plan.integrator is self:
+            nl = sim.neighbor
+            fresh = sim.step_plan.drift_check and nl.x_ref.shape == s.x.shape
+            moved, bad = kernels.initial_integrate_check(
+                s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
+                nl.x_ref if fresh else s.x, 0.25 * nl.skin * nl.skin if fresh else np.inf,
+                *sim.step_plan.bounds)
+            sim.moved_hint = moved if fresh else None
+            sim.bad_hint = bad
+            return
         kernels.initial_integrate(s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
-                                  sim.group_bit(self.group), sim.dt)
+                                  bit, sim.dt)
 
     def final_integrate(self, sim) -> None:
         s = sim.state
-        kernels.final_integrate(s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
-                                sim.group_bit(self.group), sim.dt)
+        plan = sim.step_plan
+        bit = sim.group_bit(self.group)
+        if plan.integrator is self and plan.gravity_bit:
+            kernels.final_integrate_gravity(s.v, s.omega, s.f, s.torque, s.mass, s.radius,
+                                            s.mask, bit, sim.dt, plan.gravity, plan.gravity_bit)
+            return
+        kernels.final_integrate(s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit,
+                                sim.dt)
 
 
 class Gravity(Fix):
-    """Body force m·g·direction (``fix ID group gravity g vector x y z``)."""
+    """Body force m·g·direction (``fix ID group gravity g vector x y z``); applied by the
+    integrator's kick when the step plan fuses it."""
+
+    adds_force_only = True
 
     def __init__(self, id: str, magnitude: float, direction=(0.0, 0.0, -1.0), group: str = "all"):
         super().__init__(id, group)
@@ -94,6 +122,8 @@ class Gravity(Fix):
         self.acceleration = float(magnitude) * d / norm
 
     def post_force(self, sim, update: bool) -> None:
+        if update and self.id in sim.step_plan.fused_gravity:
+            return      # the kick adds it (a run's set-up forces, update False, include it here)
         s = sim.state
         kernels.add_gravity(s.f, s.mass, s.mask, sim.group_bit(self.group), self.acceleration)
 
@@ -103,6 +133,8 @@ class MoveLinear(Fix):
     group's positions advance by v·Δt whatever the forces, its velocity is held at v and its
     spin at zero, as LAMMPS ``fix move`` does. ``NULL`` components (None) follow the forces
     through any integrator of the group instead."""
+
+    moves_particles = True
 
     def __init__(self, id: str, velocity, group: str = "all"):
         super().__init__(id, group)

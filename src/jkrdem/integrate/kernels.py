@@ -91,3 +91,76 @@ def max_speed(v):
         s = v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2]
         best = max(best, s)
     return math.sqrt(best)
+
+
+# -- fused passes (integrate/plan.py decides when they apply) --------------------------------
+@njit(cache=True, parallel=True)
+def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit, dt, x_ref,
+                            limit_sq, lo, hi):
+    """``initial_integrate``, the neighbour-list displacement test and the state check in one
+    pass. Returns (some particle moved more than sqrt(limit_sq) from ``x_ref``, its place at the
+    last build; how many particles are non-finite or outside [lo, hi] (±inf on open axes)).
+    Counting rather than locating keeps the loop free of branches; ``first_bad`` then finds the
+    particle in the rare case there is one."""
+    half = 0.5 * dt
+    hits = 0
+    bad = 0
+    lo0, lo1, lo2, hi0, hi1, hi2 = lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
+    for i in prange(x.shape[0]):
+        m = mass[i]
+        a = half / m if mask[i] & groupbit != 0 else 0.0
+        b = 2.5 * a / (radius[i] * radius[i])
+        v0 = v[i, 0] + a * f[i, 0]
+        v1 = v[i, 1] + a * f[i, 1]
+        v2 = v[i, 2] + a * f[i, 2]
+        v[i, 0] = v0
+        v[i, 1] = v1
+        v[i, 2] = v2
+        w0 = omega[i, 0] + b * torque[i, 0]
+        w1 = omega[i, 1] + b * torque[i, 1]
+        w2 = omega[i, 2] + b * torque[i, 2]
+        omega[i, 0] = w0
+        omega[i, 1] = w1
+        omega[i, 2] = w2
+        step = dt if a != 0.0 else 0.0
+        x0 = x[i, 0] + step * v0
+        x1 = x[i, 1] + step * v1
+        x2 = x[i, 2] + step * v2
+        x[i, 0] = x0
+        x[i, 1] = x1
+        x[i, 2] = x2
+        d0 = x0 - x_ref[i, 0]
+        d1 = x1 - x_ref[i, 1]
+        d2 = x2 - x_ref[i, 2]
+        hits += d0 * d0 + d1 * d1 + d2 * d2 > limit_sq
+        s = x0 + x1 + x2 + v0 + v1 + v2 + w0 + w1 + w2
+        # every comparison is False for a NaN, and s - s is NaN for a NaN or an infinity
+        ok = ((s - s == 0.0) & (x0 >= lo0) & (x0 <= hi0) & (x1 >= lo1) & (x1 <= hi1)
+              & (x2 >= lo2) & (x2 <= hi2))
+        bad += 1 - int(ok)
+    return hits > 0, bad
+
+
+@njit(cache=True, parallel=True)
+def final_integrate_gravity(v, omega, f, torque, mass, radius, mask, groupbit, dt, g, gbit):
+    """Gravity m·g on the particles of ``gbit`` (added to f, as ``fix gravity`` would have)
+    and ``final_integrate`` of ``groupbit`` in one pass."""
+    half = 0.5 * dt
+    g0, g1, g2 = g[0], g[1], g[2]
+    for i in prange(v.shape[0]):
+        m = mass[i]
+        gm = m if mask[i] & gbit != 0 else 0.0
+        a = half / m if mask[i] & groupbit != 0 else 0.0
+        b = 2.5 * a / (radius[i] * radius[i])
+        f0 = f[i, 0] + gm * g0
+        f1 = f[i, 1] + gm * g1
+        f2 = f[i, 2] + gm * g2
+        f[i, 0] = f0
+        f[i, 1] = f1
+        f[i, 2] = f2
+        v[i, 0] += a * f0
+        v[i, 1] += a * f1
+        v[i, 2] += a * f2
+        omega[i, 0] += b * torque[i, 0]
+        omega[i, 1] += b * torque[i, 1]
+        omega[i, 2] += b * torque[i, 2]

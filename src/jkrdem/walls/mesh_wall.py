@@ -27,6 +27,8 @@ MAX_CONTACTS = 4     # contacts one particle can hold with one mesh wall (3 at a
 
 
 class MeshWall(Fix):
+    adds_force_only = True
+
     def __init__(self, id: str, model: ContactModel | str, mesh_ids, group: str = "all"):
         super().__init__(id, group)
         self.model = wall_model(model, id)

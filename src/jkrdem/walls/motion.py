@@ -18,6 +18,8 @@ STYLES = ("linear", "rotate", "wiggle")
 
 
 class MoveMesh(Fix):
+    moves_particles = False     # moves the mesh only
+
     def __init__(self, id: str, mesh_id: str, mesh: TriangleMesh, style: str, *,
                  velocity=(0.0, 0.0, 0.0), origin=(0.0, 0.0, 0.0), axis=(0.0, 0.0, 1.0),
                  period: float = 1.0, amplitude=(0.0, 0.0, 0.0), group: str = "all"):

@@ -33,6 +33,8 @@ def wall_model(model: ContactModel | str, wall_id: str) -> ContactModel:
 class PrimitiveWall(Fix):
     """What every primitive wall shares: model, material type, coefficient table, history."""
 
+    adds_force_only = True
+
     def __init__(self, id: str, model: ContactModel | str, material_type: int, group: str):
         super().__init__(id, group)
         self.model = wall_model(model, id)
