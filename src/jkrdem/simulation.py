@@ -13,6 +13,7 @@ from typing import Iterable
 import numba
 import numpy as np
 
+from .contact import precompile
 from .contact.diagnostics import contact_counts
 from .contact.model import ContactModel
 from .contact.pair import PairInteraction
@@ -421,6 +422,10 @@ class Simulation:
             self.pair.setup(self)
         for fix in self.fixes.values():
             fix.setup(self)
+        # a new model combination: its wall kernels compile in a second process meanwhile
+        precompile.compile_ahead([r for fix in self.fixes.values()
+                                  if hasattr(fix, "precompile_requests")
+                                  for r in fix.precompile_requests(self)])
         self.step_plan = plan_step(self)
         self._particles_changed()
         if not self._can_resume():

@@ -134,52 +134,66 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
 def pair_forces(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
                 hist, coef, dt, update, create, fbuf, tbuf):
     """Accumulate pair forces/torques into per-chunk buffers fbuf/tbuf[chunk, i, 3].
-    ``create``: bonds may form in this step (``cohesion bond``; ignored otherwise)."""
+    ``create``: bonds may form in this step (``cohesion bond``; ignored otherwise).
+
+    The parallel loop only hands out chunks: numba's parfor passes and the gufunc it builds
+    would otherwise work through the whole inlined contact law, which doubled the compile
+    time of a new model combination (15 s against 7 s) for no speed."""
     n = x.shape[0]
     nchunks = fbuf.shape[0]
     for ch in prange(nchunks):
-        f = fbuf[ch]
-        t = tbuf[ch]
-        f[:, :] = 0.0
-        t[:, :] = 0.0
-        for i in range((ch * n) // nchunks, ((ch + 1) * n) // nchunks):
-            xi0, xi1, xi2 = x[i, 0], x[i, 1], x[i, 2]
-            ri = radius[i]
-            ti = ptype[i] - 1
-            for k in range(nl_start[i], nl_start[i + 1]):
-                j = nl_j[k]
-                s = nl_image[k]
-                dx0 = xi0 - x[j, 0] + shifts[s, 0]
-                dx1 = xi1 - x[j, 1] + shifts[s, 1]
-                dx2 = xi2 - x[j, 2] + shifts[s, 2]
-                rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
-                rj = radius[j]
-                radsum = ri + rj
-                h = hist[k]
-                if rsq >= radsum * radsum and h[ACTIVE] == 0.0:
-                    # apart and not in contact: the common case, decided cheaply; with bonds
-                    # only a bonded pair, or one that may bond now, goes on
-                    if not BOND or (h[BOND_COL] == 0.0 and not create):
-                        continue
-                c = coef[ti, ptype[j] - 1]
-                res = _contact(dx0, dx1, dx2, rsq, ri, rj, mass[i], mass[j],
-                               v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
-                               omega[i, 0], omega[i, 1], omega[i, 2],
-                               omega[j, 0], omega[j, 1], omega[j, 2], h, c, dt, update, create)
-                if not res[0]:
+        _pair_chunk((ch * n) // nchunks, ((ch + 1) * n) // nchunks, x, v, omega, radius, mass,
+                    ptype, nl_start, nl_j, nl_image, shifts, hist, coef, dt, update, create,
+                    fbuf[ch], tbuf[ch])
+
+
+@njit(cache=True)
+def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
+                hist, coef, dt, update, create, f, t):
+    """Rows i0..i1-1 of ``pair_forces`` into this chunk's buffers (the contact law inlined)."""
+    f[:, :] = 0.0
+    t[:, :] = 0.0
+    for i in range(i0, i1):
+        xi0, xi1, xi2 = x[i, 0], x[i, 1], x[i, 2]
+        ri = radius[i]
+        ti = ptype[i] - 1
+        for k in range(nl_start[i], nl_start[i + 1]):
+            j = nl_j[k]
+            s = nl_image[k]
+            dx0 = xi0 - x[j, 0] + shifts[s, 0]
+            dx1 = xi1 - x[j, 1] + shifts[s, 1]
+            dx2 = xi2 - x[j, 2] + shifts[s, 2]
+            rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
+            rj = radius[j]
+            radsum = ri + rj
+            h = hist[k]
+            if rsq >= radsum * radsum and h[ACTIVE] == 0.0:
+                if not BOND or (h[BOND_COL] == 0.0 and not create):
                     continue
-                f[i, 0] += res[1]
-                f[i, 1] += res[2]
-                f[i, 2] += res[3]
-                f[j, 0] -= res[1]
-                f[j, 1] -= res[2]
-                f[j, 2] -= res[3]
-                t[i, 0] += res[4]
-                t[i, 1] += res[5]
-                t[i, 2] += res[6]
-                t[j, 0] += res[7]
-                t[j, 1] += res[8]
-                t[j, 2] += res[9]
+            c = coef[ti, ptype[j] - 1]
+            res = _contact(dx0, dx1, dx2, rsq, ri, rj, mass[i], mass[j],
+                           v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
+                           omega[i, 0], omega[i, 1], omega[i, 2],
+                           omega[j, 0], omega[j, 1], omega[j, 2], h, c, dt, update, create)
+            if not res[0]:
+                continue
+            f[i, 0] += res[1]
+            f[i, 1] += res[2]
+            f[i, 2] += res[3]
+            f[j, 0] -= res[1]
+            f[j, 1] -= res[2]
+            f[j, 2] -= res[3]
+            t[i, 0] += res[4]
+            t[i, 1] += res[5]
+            t[i, 2] += res[6]
+            t[j, 0] += res[7]
+            t[j, 1] += res[8]
+            t[j, 2] += res[9]
+
+
+# a compiled, not inlined, copy of the pair law for the output table: it runs when a dump or
+# compute asks, so it need not pay another inlining of the whole law at its first use
+_contact_call = njit(cache=True)(_contact.py_func)
 
 
 @njit(cache=True)
@@ -216,7 +230,7 @@ def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, sh
                 if not BOND or hist[k, BOND_COL] == 0.0:
                     continue
             h[:] = hist[k]
-            res = _contact(dx0, dx1, dx2, rsq, radius[i], radius[j], mass[i], mass[j],
+            res = _contact_call(dx0, dx1, dx2, rsq, radius[i], radius[j], mass[i], mass[j],
                            v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
                            omega[i, 0], omega[i, 1], omega[i, 2],
                            omega[j, 0], omega[j, 1], omega[j, 2], h, coef[ptype[i] - 1, ptype[j] - 1],

@@ -14,6 +14,10 @@ from jkrdem.contact.history import ACTIVE
 from jkrdem.contact.kernel_template import _contact_core
 
 # --- wall kernels (appended by the composer) ---
+# One compiled (not inlined) copy of the contact law for every wall kernel: it is compiled once
+# for plane, cylinder and mesh walls instead of inlined into each (a new model combination
+# compiles in half the time), and a wall holds few contacts, so the call costs little.
+_wall_contact = njit(cache=True)(_contact_core.py_func)
 from jkrdem.contact.triangle_geometry import closest_on_triangle, point_triangle_distance
 
 
@@ -45,7 +49,7 @@ def plane_wall_forces(x, v, omega, radius, mass, ptype, axis, position, wall_typ
         dx1 = sign if axis == 1 else 0.0
         dx2 = sign if axis == 2 else 0.0
         dist = max(abs(d), 1e-300)  # a centre exactly on the plane still gets a normal
-        res = _contact_core(dx0 * dist, dx1 * dist, dx2 * dist, dist * dist, ri, ri, 0.0,
+        res = _wall_contact(dx0 * dist, dx1 * dist, dx2 * dist, dist * dist, ri, ri, 0.0,
                             ri, mass[i], v[i, 0], v[i, 1], v[i, 2], wall_v[0], wall_v[1], wall_v[2],
                             omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h, c, dt, update)
         if not res[0]:
@@ -83,7 +87,7 @@ def cylinder_wall_forces(x, v, omega, radius, mass, ptype, axis, cyl_radius, c1,
         nx = n1 if a1 == 0 else 0.0
         ny = n1 if a1 == 1 else (n2 if a2 == 1 else 0.0)
         nz = n2 if a2 == 2 else 0.0
-        res = _contact_core(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0,
+        res = _wall_contact(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0,
                             ri, mass[i], v[i, 0], v[i, 1], v[i, 2], 0.0, 0.0, 0.0,
                             omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h, c, dt, update)
         if not res[0]:
@@ -159,7 +163,7 @@ def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tri
                 aw = tri_vel_a[t]
                 ww = tri_vel_w[t]
                 d = max(kd[a], 1e-300)
-                res = _contact_core(nrm[a, 0] * d, nrm[a, 1] * d, nrm[a, 2] * d, d * d, ri, ri,
+                res = _wall_contact(nrm[a, 0] * d, nrm[a, 1] * d, nrm[a, 2] * d, d * d, ri, ri,
                                     0.0, ri, mass[i], v[i, 0], v[i, 1], v[i, 2],
                                     aw[0] + ww[1] * qz - ww[2] * qy,
                                     aw[1] + ww[2] * qx - ww[0] * qz,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..contact import precompile
 from ..contact.compose import compose_model
 from ..contact.history import row_length
 from ..contact.model import ContactModel, parse_model
@@ -67,6 +68,22 @@ class PrimitiveWall(Fix):
     def remove(self, sim) -> None:
         sim.state.remove_field(self.history_field)
 
+    # the composed kernel this wall calls and its arguments (subclasses say which)
+    kernel_name = ""
+
+    def kernel_args(self, sim, update: bool) -> tuple:
+        raise NotImplementedError
+
+    def precompile_requests(self, sim) -> list:
+        self._waited = False
+        return [(self._kernels, self.kernel_name, self.kernel_args(sim, True))]
+
+    def post_force(self, sim, update: bool) -> None:
+        if not getattr(self, "_waited", True):
+            precompile.wait_for(self._kernels, self.kernel_name)
+            self._waited = True
+        getattr(self._kernels, self.kernel_name)(*self.kernel_args(sim, update))
+
 
 class PlaneWall(PrimitiveWall):
     """Plane x[axis] = position; particles on either side are pushed away from it."""
@@ -81,12 +98,13 @@ class PlaneWall(PrimitiveWall):
         self.position = float(position)
         self.velocity = np.zeros(3)
 
-    def post_force(self, sim, update: bool) -> None:
+    kernel_name = "plane_wall_forces"
+
+    def kernel_args(self, sim, update: bool) -> tuple:
         s = sim.state
-        self._kernels.plane_wall_forces(
-            s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.position,
-            self.material_type, self.velocity, s.field(self.history_field), self.coef, sim.dt,
-            update, s.f, s.torque)
+        return (s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.position,
+                self.material_type, self.velocity, s.field(self.history_field), self.coef,
+                sim.dt, update, s.f, s.torque)
 
 
 class CylinderWall(PrimitiveWall):
@@ -106,9 +124,10 @@ class CylinderWall(PrimitiveWall):
         self.radius = float(radius)
         self.center = (float(c1), float(c2))
 
-    def post_force(self, sim, update: bool) -> None:
+    kernel_name = "cylinder_wall_forces"
+
+    def kernel_args(self, sim, update: bool) -> tuple:
         s = sim.state
-        self._kernels.cylinder_wall_forces(
-            s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.radius, self.center[0],
-            self.center[1], self.material_type, s.field(self.history_field), self.coef, sim.dt,
-            update, s.f, s.torque)
+        return (s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.radius,
+                self.center[0], self.center[1], self.material_type, s.field(self.history_field),
+                self.coef, sim.dt, update, s.f, s.torque)
