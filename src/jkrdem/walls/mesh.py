@@ -17,26 +17,78 @@ from ..core.errors import InputError
 from ..integrate.fixes import Fix
 
 
-def _cross(a, b) -> np.ndarray:
-    """3-vector cross product (np.cross costs ~10 µs per call, this is called every step)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
+def _floats3(a) -> list[float]:
+    return a.tolist() if type(a) is np.ndarray else [float(x) for x in a]
+
+
+def _cross3(a, b) -> tuple[float, float, float]:
+    """3-vector cross product in Python floats (np.cross costs ~10 µs per call, and numpy
+    scalar arithmetic several µs; this is called every step)."""
+    a0, a1, a2 = _floats3(a)
+    b0, b1, b2 = _floats3(b)
+    return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+
+
+@njit(cache=True)
+def _triangle_geometry(v, t, areas, normals, centroids):
+    """Area, unit normal (v1 − v0) × (v2 − v0) and centroid of triangle ``t``."""
+    ax, ay, az = v[t, 1, 0] - v[t, 0, 0], v[t, 1, 1] - v[t, 0, 1], v[t, 1, 2] - v[t, 0, 2]
+    bx, by, bz = v[t, 2, 0] - v[t, 0, 0], v[t, 2, 1] - v[t, 0, 1], v[t, 2, 2] - v[t, 0, 2]
+    cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+    double_area = math.sqrt(cx * cx + cy * cy + cz * cz)
+    areas[t] = 0.5 * double_area
+    inv = 1.0 / max(double_area, 1e-300)
+    normals[t, 0], normals[t, 1], normals[t, 2] = cx * inv, cy * inv, cz * inv
+    for d in range(3):
+        centroids[t, d] = (v[t, 0, d] + v[t, 1, d] + v[t, 2, d]) / 3.0
 
 
 @njit(cache=True)
 def _geometry(v, areas, normals, centroids):
-    """Area, unit normal (v1 − v0) × (v2 − v0) and centroid of every triangle (every step for a
-    moving mesh, so compiled rather than a chain of numpy temporaries)."""
+    """Area, unit normal and centroid of every triangle (compiled rather than a chain of numpy
+    temporaries)."""
     for t in range(v.shape[0]):
-        ax, ay, az = v[t, 1, 0] - v[t, 0, 0], v[t, 1, 1] - v[t, 0, 1], v[t, 1, 2] - v[t, 0, 2]
-        bx, by, bz = v[t, 2, 0] - v[t, 0, 0], v[t, 2, 1] - v[t, 0, 1], v[t, 2, 2] - v[t, 0, 2]
-        cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-        double_area = math.sqrt(cx * cx + cy * cy + cz * cz)
-        areas[t] = 0.5 * double_area
-        inv = 1.0 / max(double_area, 1e-300)
-        normals[t, 0], normals[t, 1], normals[t, 2] = cx * inv, cy * inv, cz * inv
-        for d in range(3):
-            centroids[t, d] = (v[t, 0, d] + v[t, 1, d] + v[t, 2, d]) / 3.0
+        _triangle_geometry(v, t, areas, normals, centroids)
+
+
+# prescribed motions, as rows of the table ``_move`` reads (motion.py fills them)
+LINEAR, ROTATE, WIGGLE = 0, 1, 2
+MOTION_ROW = 12     # linear: v dt (3); rotate: R row-major (9), origin (3); wiggle: A (3), ω
+
+
+@njit(cache=True)
+def _move(v, kinds, table, t0, dt, areas, normals, centroids):
+    """One step of a mesh's prescribed motions, in the order of the table's rows, then its
+    geometry, in one pass over the triangles and in place.
+
+    linear: x += v dt; rotate: x = R (x − o) + o with R the rotation by ω dt; wiggle:
+    x += A (sin ω (t0 + dt) − sin ω t0), t0 the motion's time before the step."""
+    nm = kinds.shape[0]
+    shift = np.zeros((nm, 3))
+    for k in range(nm):
+        if kinds[k] == LINEAR:
+            for d in range(3):
+                shift[k, d] = table[k, d]
+        elif kinds[k] == WIGGLE:
+            w = table[k, 3]
+            s = math.sin(w * (t0[k] + dt)) - math.sin(w * t0[k])
+            for d in range(3):
+                shift[k, d] = table[k, d] * s
+    for t in range(v.shape[0]):
+        for c in range(3):
+            x, y, z = v[t, c, 0], v[t, c, 1], v[t, c, 2]
+            for k in range(nm):
+                if kinds[k] == ROTATE:
+                    dx, dy, dz = x - table[k, 9], y - table[k, 10], z - table[k, 11]
+                    x = dx * table[k, 0] + dy * table[k, 1] + dz * table[k, 2] + table[k, 9]
+                    y = dx * table[k, 3] + dy * table[k, 4] + dz * table[k, 5] + table[k, 10]
+                    z = dx * table[k, 6] + dy * table[k, 7] + dz * table[k, 8] + table[k, 11]
+                else:
+                    x += shift[k, 0]
+                    y += shift[k, 1]
+                    z += shift[k, 2]
+            v[t, c, 0], v[t, c, 1], v[t, c, 2] = x, y, z
+        _triangle_geometry(v, t, areas, normals, centroids)
 
 
 def rotation_matrix(axis, angle_rad: float) -> np.ndarray:
@@ -64,6 +116,8 @@ class TriangleMesh:
         self.surface_omega = np.zeros(3)           # conveyor: W part
         self.surface_origin = np.zeros(3)
         self.motions: list = []                    # move/mesh fixes, in the order declared
+        self._motion_key = None                    # (motions, dt) the table below is for
+        self._motion_kinds = self._motion_table = self._motion_t0 = None
         self.areas = None                          # geometry arrays, made by update_geometry
         self.version = 0
         self.track_stress = False                  # mesh/surface/stress: per-triangle forces
@@ -83,6 +137,26 @@ class TriangleMesh:
             self.areas, self.normals, self.centroids = np.empty(n), np.empty((n, 3)), np.empty((n, 3))
         _geometry(self.vertices, self.areas, self.normals, self.centroids)
 
+    def advance_motions(self, dt: float) -> None:
+        """One step of all prescribed motions (``move/mesh``), applied in the order they were
+        declared, and the new geometry: one compiled pass over the triangles, in place. The
+        Python work here does not depend on the number of triangles."""
+        motions = self.motions
+        key = (tuple(motions), dt)   # the objects: an id could be reused
+        if key != self._motion_key:     # motion parameters are fixed once declared
+            self._motion_key = key
+            self._motion_kinds = np.array([mo.kind for mo in motions], dtype=np.int64)
+            self._motion_table = np.array([mo.table_row(dt) for mo in motions],
+                                          dtype=np.float64).reshape(len(motions), MOTION_ROW)
+            self._motion_t0 = np.zeros(len(motions))
+        t0 = self._motion_t0
+        for k, mo in enumerate(motions):
+            t0[k] = mo._elapsed
+            mo._elapsed = mo._elapsed + dt
+        self.version += 1     # walls re-gather the triangles
+        _move(self.vertices, self._motion_kinds, self._motion_table, t0, dt, self.areas,
+              self.normals, self.centroids)
+
     # -- placement (mesh/surface keywords, applied in the order given, as LIGGGHTS) ------
     def scale(self, factor: float) -> None:
         self.vertices *= factor
@@ -101,13 +175,21 @@ class TriangleMesh:
     # -- velocity field ------------------------------------------------------------------
     def velocity_field(self) -> tuple[np.ndarray, np.ndarray]:
         """(A, W) with v(p) = A + W × p for every point p of the surface now."""
-        A = self.surface_velocity - _cross(self.surface_omega, self.surface_origin)
-        W = self.surface_omega.copy()
+        f = self.field_values()
+        return np.array(f[:3]), np.array(f[3:])
+
+    def field_values(self) -> tuple[float, ...]:
+        """(A, W) of :meth:`velocity_field` as six Python floats (cheap enough for every step):
+        the conveyor velocities plus every prescribed motion's field, in declared order."""
+        c = _cross3(self.surface_omega, self.surface_origin)
+        v0, v1, v2 = _floats3(self.surface_velocity)
+        a0, a1, a2 = v0 - c[0], v1 - c[1], v2 - c[2]
+        w0, w1, w2 = _floats3(self.surface_omega)
         for motion in self.motions:
-            a, w = motion.velocity_field()
-            A = A + a
-            W = W + w
-        return A, W
+            b0, b1, b2, u0, u1, u2 = motion.field_values()
+            a0, a1, a2 = a0 + b0, a1 + b1, a2 + b2
+            w0, w1, w2 = w0 + u0, w1 + u1, w2 + u2
+        return a0, a1, a2, w0, w1, w2
 
     def velocity_at(self, points) -> np.ndarray:
         A, W = self.velocity_field()
