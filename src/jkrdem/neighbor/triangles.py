@@ -19,6 +19,20 @@ MAX_CELLS = 1 << 21
 
 
 @njit(cache=True)
+def _bounds(tris):
+    """Lower and upper corner of the box around all triangles (a compiled pass: a moving mesh
+    has its candidates rebuilt often)."""
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for t in range(tris.shape[0]):
+        for c in range(3):
+            for d in range(3):
+                lo[d] = min(lo[d], tris[t, c, d])
+                hi[d] = max(hi[d], tris[t, c, d])
+    return lo, hi
+
+
+@njit(cache=True)
 def _bin_triangles(tris, lo, inv_h, dims, grow):
     """CSR cell -> triangles: every cell the triangle's box grown by ``grow`` overlaps."""
     ncell = dims[0] * dims[1] * dims[2]
@@ -92,8 +106,9 @@ def triangle_candidates(x: np.ndarray, radius: np.ndarray, tris: np.ndarray, ext
         return np.zeros(n + 1, dtype=np.int64), np.zeros(0, dtype=np.int64)
     r_max = float(radius.max())
     grow = r_max + extra
-    lo = tris.reshape(-1, 3).min(axis=0) - grow
-    hi = tris.reshape(-1, 3).max(axis=0) + grow
+    lo, hi = _bounds(tris)
+    lo -= grow
+    hi += grow
     span = np.maximum(hi - lo, 1e-12)
     h = max(2.0 * grow, float(np.prod(span) / MAX_CELLS) ** (1.0 / 3.0))
     dims = np.maximum(1, np.ceil(span / h)).astype(np.int64)
