@@ -27,9 +27,10 @@ def _bed(threads: int, steps: int):
 @pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="needs 2 cores")
 def test_two_threads_match_one():
     one, two = _bed(1, 300), _bed(2, 300)
-    assert two.pair._fbuf.shape[0] == 2 and one.pair._fbuf.shape[0] == 1
+    assert two.pair.chunks == 2 and one.pair.chunks == 1
+    assert two.pair._side_j.shape[1] > 0             # pairs cross the chunk border
     assert one.contact_stats()["contacts"] > 50        # a real contact network formed
-    # forces are summed in another order with two buffers: round-off only, amplified a little
+    # forces are summed in another order with two chunks: round-off only, amplified a little
     # by 300 steps of contacts
     for name in ("x", "v", "omega"):
         a, b = one.extract(name), two.extract(name)

@@ -90,6 +90,8 @@ class Simulation:
         self.step_plan = StepPlan()  # which passes the integrator fuses (integrate/plan.py)
         self.moved_hint = None       # this step's displacement test, when the drift did it
         self.bad_hint = None         # bad particles this step, when the drift counted them
+        self._hook_cache: dict = {}
+        self.threads_now = 1         # numba threads of the running step (read once per change)
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
@@ -251,6 +253,7 @@ class Simulation:
                 self.state.v[rows, d] = value
 
     def add_fix(self, fix: Fix) -> Fix:
+        self._hook_cache.clear()
         if fix.id in self.fixes:
             self.unfix(fix.id)
         self.group_bit(fix.group)
@@ -263,6 +266,7 @@ class Simulation:
     def unfix(self, fix_id: str) -> None:
         if fix_id not in self.fixes:
             raise unknown("fix ID", fix_id, self.fixes, command="unfix")
+        self._hook_cache.clear()
         self.fixes.pop(fix_id).remove(self)
 
     def define_group(self, name: str, rows) -> None:
@@ -333,6 +337,7 @@ class Simulation:
             advisor = ThreadAdvisor(numba.config.NUMBA_NUM_THREADS)
             numba.set_num_threads(advisor.start())
         self._advisor = advisor
+        self.threads_now = numba.get_num_threads()
         try:
             self._setup()
             if self.check_mode:
@@ -420,6 +425,7 @@ class Simulation:
         s = self.state
         if self.pair is not None:
             self.pair.setup(self)
+        self._hook_cache.clear()
         for fix in self.fixes.values():
             fix.setup(self)
         # a new model combination: its wall kernels compile in a second process meanwhile
@@ -454,30 +460,43 @@ class Simulation:
         else:
             s.f[:] = 0.0
             s.torque[:] = 0.0
-        for fix in self.fixes.values():
-            fix.post_force(self, update)
+        for hook in self._hooks("post_force"):
+            hook(self, update)
+
+    def _hooks(self, name: str) -> list:
+        """The fixes' ``name`` methods that do something (base-class no-ops left out), in fix
+        order; listed once (``add_fix``/``unfix`` start the list again), so a step does not
+        call every hook of every fix."""
+        hooks = self._hook_cache.get(name)
+        if hooks is None:
+            base = getattr(Fix, name)
+            hooks = [getattr(f, name) for f in self.fixes.values()
+                     if getattr(type(f), name) is not base]
+            self._hook_cache[name] = hooks
+        return hooks
 
     def _advance(self) -> None:
         if self._advisor is not None and self.step % 64 == 0:
             advice = self._advisor.poll()
-            if advice is not None and advice != numba.get_num_threads():
+            if advice is not None and advice != self.threads_now:
                 numba.set_num_threads(advice)
+                self.threads_now = advice
         self.moved_hint = self.bad_hint = None
-        for fix in self.fixes.values():
-            fix.initial_integrate(self)
-        for fix in self.fixes.values():
-            fix.pre_exchange(self)
+        for hook in self._hooks("initial_integrate"):
+            hook(self)
+        for hook in self._hooks("pre_exchange"):
+            hook(self)
         if self.state.layout_version != self._layout_seen:
             self._particles_changed()
         if self.neighbor.needs_rebuild(self.state, self.moved_hint):
             self.neighbor.build(self.state, self.box)
         self._compute_forces(update=True)
-        for fix in self.fixes.values():
-            fix.final_integrate(self)
+        for hook in self._hooks("final_integrate"):
+            hook(self)
         self.step += 1
         self.time += self.dt
-        for fix in self.fixes.values():
-            fix.end_of_step(self)
+        for hook in self._hooks("end_of_step"):
+            hook(self)
         self._check_state()
         for out in self.outputs.values():
             if self.step % out.every == 0:

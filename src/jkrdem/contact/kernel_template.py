@@ -132,27 +132,45 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
 
 @njit(cache=True, parallel=True)
 def pair_forces(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
-                hist, coef, dt, update, create, fbuf, tbuf):
-    """Accumulate pair forces/torques into per-chunk buffers fbuf/tbuf[chunk, i, 3].
-    ``create``: bonds may form in this step (``cohesion bond``; ignored otherwise).
+                hist, coef, dt, update, create, bounds, side_j, side_ft, f, torque):
+    """Overwrite f and torque with the pair forces and torques.
+
+    Rows are split into chunks (``bounds``), one per thread. A chunk owns its rows: it zeroes
+    them and adds straight into them, for i and for a partner j among its own rows; a partner
+    in another chunk's rows gets its force and torque written to the chunk's side buffer
+    (``side_j``, ``side_ft``, sized by ``side_capacity`` for the list), which is added once all
+    chunks are done. Rows are sorted in space, so few pairs cross a chunk border: no per-thread
+    copy of f to zero and reduce. ``create``: bonds may form in this step (``cohesion bond``).
 
     The parallel loop only hands out chunks: numba's parfor passes and the gufunc it builds
     would otherwise work through the whole inlined contact law, which doubled the compile
     time of a new model combination (15 s against 7 s) for no speed."""
-    n = x.shape[0]
-    nchunks = fbuf.shape[0]
+    nchunks = bounds.shape[0] - 1
+    used = np.zeros(nchunks, dtype=np.int64)
     for ch in prange(nchunks):
-        _pair_chunk((ch * n) // nchunks, ((ch + 1) * n) // nchunks, x, v, omega, radius, mass,
-                    ptype, nl_start, nl_j, nl_image, shifts, hist, coef, dt, update, create,
-                    fbuf[ch], tbuf[ch])
+        used[ch] = _pair_chunk(bounds[ch], bounds[ch + 1], x, v, omega, radius, mass, ptype,
+                               nl_start, nl_j, nl_image, shifts, hist, coef, dt, update, create,
+                               side_j[ch], side_ft[ch], f, torque)
+    for ch in range(nchunks):
+        for m in range(used[ch]):
+            j = side_j[ch, m]
+            f[j, 0] += side_ft[ch, m, 0]
+            f[j, 1] += side_ft[ch, m, 1]
+            f[j, 2] += side_ft[ch, m, 2]
+            torque[j, 0] += side_ft[ch, m, 3]
+            torque[j, 1] += side_ft[ch, m, 4]
+            torque[j, 2] += side_ft[ch, m, 5]
 
 
 @njit(cache=True)
 def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
-                hist, coef, dt, update, create, f, t):
-    """Rows i0..i1-1 of ``pair_forces`` into this chunk's buffers (the contact law inlined)."""
-    f[:, :] = 0.0
-    t[:, :] = 0.0
+                hist, coef, dt, update, create, side_j, side_ft, f, t):
+    """Rows i0..i1-1 of ``pair_forces`` (the contact law inlined); returns the side entries."""
+    for i in range(i0, i1):
+        for d in range(3):
+            f[i, d] = 0.0
+            t[i, d] = 0.0
+    nside = 0
     for i in range(i0, i1):
         xi0, xi1, xi2 = x[i, 0], x[i, 1], x[i, 2]
         ri = radius[i]
@@ -168,6 +186,8 @@ def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_ima
             radsum = ri + rj
             h = hist[k]
             if rsq >= radsum * radsum and h[ACTIVE] == 0.0:
+                # apart and not in contact: the common case, decided cheaply; with bonds
+                # only a bonded pair, or one that may bond now, goes on
                 if not BOND or (h[BOND_COL] == 0.0 and not create):
                     continue
             c = coef[ti, ptype[j] - 1]
@@ -180,15 +200,41 @@ def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_ima
             f[i, 0] += res[1]
             f[i, 1] += res[2]
             f[i, 2] += res[3]
-            f[j, 0] -= res[1]
-            f[j, 1] -= res[2]
-            f[j, 2] -= res[3]
             t[i, 0] += res[4]
             t[i, 1] += res[5]
             t[i, 2] += res[6]
-            t[j, 0] += res[7]
-            t[j, 1] += res[8]
-            t[j, 2] += res[9]
+            if i0 <= j < i1:
+                f[j, 0] -= res[1]
+                f[j, 1] -= res[2]
+                f[j, 2] -= res[3]
+                t[j, 0] += res[7]
+                t[j, 1] += res[8]
+                t[j, 2] += res[9]
+            else:
+                side_j[nside] = j
+                side_ft[nside, 0] = -res[1]
+                side_ft[nside, 1] = -res[2]
+                side_ft[nside, 2] = -res[3]
+                side_ft[nside, 3] = res[7]
+                side_ft[nside, 4] = res[8]
+                side_ft[nside, 5] = res[9]
+                nside += 1
+    return nside
+
+
+@njit(cache=True)
+def side_capacity(nl_start, nl_j, bounds):
+    """Per chunk, how many list entries have their partner j outside the chunk's rows: the
+    most side-buffer entries ``pair_forces`` can need with this list and chunking."""
+    nchunks = bounds.shape[0] - 1
+    out = np.zeros(nchunks, dtype=np.int64)
+    for ch in range(nchunks):
+        i0, i1 = bounds[ch], bounds[ch + 1]
+        for k in range(nl_start[i0], nl_start[i1]):
+            j = nl_j[k]
+            if j < i0 or j >= i1:
+                out[ch] += 1
+    return out
 
 
 # a compiled, not inlined, copy of the pair law for the output table: it runs when a dump or

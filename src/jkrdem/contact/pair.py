@@ -2,10 +2,8 @@
 run over the neighbour list with per-chunk force buffers (race-free in parallel)."""
 from __future__ import annotations
 
-import numba
 import numpy as np
 
-from ..integrate.kernels import reduce_buffers
 from ..neighbor.carry import fit_history
 from .compose import compose_model
 from .history import BOND, row_length
@@ -18,8 +16,8 @@ class PairInteraction:
         self.model = parse_model(model) if isinstance(model, str) else model
         self.coef = None
         self.kernels = None
-        self._fbuf = np.zeros((1, 0, 3))
-        self._tbuf = np.zeros((1, 0, 3))
+        self._chunking = None          # (list arrays, chunks) the side buffers were sized for
+        self.chunks = 1
         self._r_min: float | None = None
         self._ts_create: int | None = None      # tsCreateBond (cohesion bond)
 
@@ -83,17 +81,22 @@ class PairInteraction:
         s = sim.state
         nl = sim.neighbor
         create = update and self.bonds_may_form(sim)
-        chunks = max(1, min(numba.get_num_threads(), s.n // 64 + 1))
-        if chunks == 1:
-            # one chunk: the kernel accumulates straight into f and torque, nothing to reduce
-            self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
-                                     nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
-                                     create, s.f[None], s.torque[None])
-            return
-        if self._fbuf.shape[:2] != (chunks, s.n):
-            self._fbuf = np.zeros((chunks, s.n, 3))
-            self._tbuf = np.zeros((chunks, s.n, 3))
+        chunks = max(1, min(sim.threads_now, s.n // 64 + 1))
+        key = (nl.start, nl.j, chunks)
+        if self._chunking is None or any(a is not b for a, b in zip(self._chunking, key)):
+            self._size_chunks(s.n, nl, chunks)
+            self._chunking = key
         self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
-                                 nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update, create,
-                                 self._fbuf, self._tbuf)
-        reduce_buffers(self._fbuf, self._tbuf, s.f, s.torque)
+                                 nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
+                                 create, self._bounds, self._side_j, self._side_ft, s.f,
+                                 s.torque)
+
+    def _size_chunks(self, n: int, nl, chunks: int) -> None:
+        """Row chunks (one per thread) and side buffers for partners in other chunks, sized
+        exactly for this list (at every list build or thread-count change)."""
+        self.chunks = chunks
+        self._bounds = (np.arange(chunks + 1, dtype=np.int64) * n) // chunks
+        cap = 0 if chunks == 1 else int(self.kernels.side_capacity(nl.start, nl.j,
+                                                                   self._bounds).max())
+        self._side_j = np.zeros((chunks, cap), dtype=np.int64)
+        self._side_ft = np.zeros((chunks, cap, 6))

@@ -45,20 +45,6 @@ def add_gravity(f, mass, mask, groupbit, g):
 
 
 @njit(cache=True, parallel=True)
-def reduce_buffers(fbuf, tbuf, f, torque):
-    """f, torque = sum over chunks (overwrites)."""
-    for i in prange(f.shape[0]):
-        for d in range(3):
-            sf = 0.0
-            st = 0.0
-            for ch in range(fbuf.shape[0]):
-                sf += fbuf[ch, i, d]
-                st += tbuf[ch, i, d]
-            f[i, d] = sf
-            torque[i, d] = st
-
-
-@njit(cache=True, parallel=True)
 def first_bad(x, v, omega, lo, hi, fixed):
     """Index of the first particle with a non-finite value or outside a fixed boundary,
     and why (1: not finite, 2: outside); (-1, 0) when all is well. The parallel pass only

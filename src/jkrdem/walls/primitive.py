@@ -42,6 +42,7 @@ class PrimitiveWall(Fix):
         self.material_type = int(material_type)
         self.coef = None
         self._kernels = None
+        self._kernel = None
 
     @property
     def history_field(self) -> str:
@@ -58,6 +59,7 @@ class PrimitiveWall(Fix):
                              f"the box's types 1..{sim.ntypes}", token=str(self.material_type))
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
         self._kernels = compose_model(self.model)
+        self._kernel = getattr(self._kernels, self.kernel_name)
         width = row_length(self.model)      # only the columns this model's kernel uses
         s = sim.state
         if s.has_field(self.history_field) and s.field(self.history_field).shape[1] != width:
@@ -82,7 +84,7 @@ class PrimitiveWall(Fix):
         if not getattr(self, "_waited", True):
             precompile.wait_for(self._kernels, self.kernel_name)
             self._waited = True
-        getattr(self._kernels, self.kernel_name)(*self.kernel_args(sim, update))
+        self._kernel(*self.kernel_args(sim, update))
 
 
 class PlaneWall(PrimitiveWall):
