@@ -45,7 +45,8 @@ B_COMPRESSION = 30  # compressionStress on: the bond carries compression
 B_SHEAR = 31        # shearStress on: the bond carries shear force
 B_NTORQUE = 32      # normalTorqueStress on: the bond carries a twisting moment
 B_TTORQUE = 33      # shearTorqueStress on: the bond carries a bending moment
-NCOEF = 34
+GT_GN = 34          # sqrt(S_t/S_n) = sqrt(4G*/E*): the tangential dashpot from the normal one
+NCOEF = 35
 
 SQRT_5_6 = math.sqrt(5.0 / 6.0)
 # δ/δ_c at the maximum tension of the JKR curve (a/a0 = 2^(-2/3)), from the universal relation

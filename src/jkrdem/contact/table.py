@@ -49,6 +49,7 @@ def build_table(model: ContactModel, materials: Materials, ntypes: int) -> np.nd
     e_star, g_star = C.mix_moduli(E, nu)
     coef[..., C.E_STAR] = e_star
     coef[..., C.G_STAR] = g_star
+    coef[..., C.GT_GN] = np.sqrt(4.0 * g_star / e_star)
     coef[..., C.BETA] = C.damping_beta(e)
     coef[..., C.MU] = mu
     coef[..., C.TDAMP] = 1.0 if model.tangential_damping else 0.0

@@ -10,7 +10,7 @@ import math
 
 from numba import njit
 
-from ..coefficients import BETA, E_STAR, G_STAR, LIMIT_FORCE, SQRT_5_6, TDAMP
+from ..coefficients import BETA, E_STAR, G_STAR, GT_GN, LIMIT_FORCE, SQRT_5_6, TDAMP
 
 
 @njit(cache=True, inline="always")
@@ -43,7 +43,9 @@ def force(delta, vn, a, R, m, c):
 @njit(cache=True, inline="always")
 def tangential_coefficients(delta, a, R, m, c):
     kt = 8.0 * c[G_STAR] * a
-    gamma_t = -2.0 * SQRT_5_6 * c[BETA] * math.sqrt(kt * m) * c[TDAMP]
+    # sqrt(S_t m) = sqrt(S_n m)·sqrt(S_t/S_n): the square root the normal dashpot took already
+    sn = 2.0 * c[E_STAR] * a
+    gamma_t = -2.0 * SQRT_5_6 * c[BETA] * math.sqrt(sn * m) * c[GT_GN] * c[TDAMP]
     return kt, gamma_t
 
 

@@ -26,10 +26,10 @@ def force(xi0, xi1, xi2, vt0, vt1, vt2, n0, n1, n2, kt, gamma_t, mu, fn_c, dt, u
     fs0 = -kt * xi0
     fs1 = -kt * xi1
     fs2 = -kt * xi2
-    fs = math.sqrt(fs0 * fs0 + fs1 * fs1 + fs2 * fs2)
+    fs_sq = fs0 * fs0 + fs1 * fs1 + fs2 * fs2
     fmax = mu * abs(fn_c)
-    if fs > fmax:
-        ratio = fmax / fs
+    if fs_sq > fmax * fmax:
+        ratio = fmax / math.sqrt(fs_sq)
         ft0, ft1, ft2 = fs0 * ratio, fs1 * ratio, fs2 * ratio
         if update:
             xi0, xi1, xi2 = -ft0 / kt, -ft1 / kt, -ft2 / kt
