@@ -35,6 +35,7 @@ _DEFAULT_DT = {"si": 1e-8, "cgs": 1e-8}
 _SERIAL_BELOW = 2000
 EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass", "density", "image")
 _MAX_GROUPS = 32
+_NO_OUTPUT = 1 << 62
 
 
 def _plain(value):
@@ -91,6 +92,7 @@ class Simulation:
         self.moved_hint = None       # this step's displacement test, when the drift did it
         self.bad_hint = None         # bad particles this step, when the drift counted them
         self._hook_cache: dict = {}
+        self._next_output = None     # step of the next dump/thermo line (None: work it out)
         self.threads_now = 1         # numba threads of the running step (read once per change)
 
     # -- messages -------------------------------------------------------------------------
@@ -372,11 +374,13 @@ class Simulation:
         if output_id in self.outputs:
             self.remove_output(output_id)
         self.outputs[output_id] = output
+        self._next_output = None
 
     def remove_output(self, output_id: str) -> None:
         if output_id not in self.outputs:
             raise unknown("dump ID", output_id, self.outputs)
         self.outputs.pop(output_id).close()
+        self._next_output = None
 
     def reset_timestep(self, step: int) -> None:
         """``reset_timestep N``: the step counter becomes N; fixes shift their schedules."""
@@ -385,6 +389,8 @@ class Simulation:
         old, self.step = self.step, int(step)
         for fix in self.fixes.values():
             fix.reset_timestep(self, old, self.step)
+        self._hook_cache.clear()
+        self._next_output = None
 
     # -- resuming without recomputing -----------------------------------------------------
     def fingerprint(self) -> str:
@@ -426,6 +432,7 @@ class Simulation:
         if self.pair is not None:
             self.pair.setup(self)
         self._hook_cache.clear()
+        self._next_output = None
         for fix in self.fixes.values():
             fix.setup(self)
         # a new model combination: its wall kernels compile in a second process meanwhile
@@ -464,16 +471,27 @@ class Simulation:
             hook(self, update)
 
     def _hooks(self, name: str) -> list:
-        """The fixes' ``name`` methods that do something (base-class no-ops left out), in fix
-        order; listed once (``add_fix``/``unfix`` start the list again), so a step does not
-        call every hook of every fix."""
-        hooks = self._hook_cache.get(name)
-        if hooks is None:
+        """The fixes' ``name`` methods to call in this step, in fix order: base-class no-ops
+        are left out, and a fix on a schedule (``Fix.next_due``) only when due. Listed once
+        (``add_fix``, ``unfix``, set-up and ``reset_timestep`` start again), so a step does no
+        Python work for fixes that have nothing to do in it."""
+        entry = self._hook_cache.get(name)
+        if entry is None:
             base = getattr(Fix, name)
-            hooks = [getattr(f, name) for f in self.fixes.values()
-                     if getattr(type(f), name) is not base]
-            self._hook_cache[name] = hooks
-        return hooks
+            fixes = [f for f in self.fixes.values() if getattr(type(f), name) is not base]
+            every_step = [f for f in fixes if f.next_due(name, self) is None]
+            entry = self._hook_cache[name] = [
+                [getattr(f, name) for f in every_step], [getattr(f, name) for f in fixes],
+                [f for f in fixes if f not in every_step], None]
+        always, everything, scheduled, due = entry
+        if not scheduled:
+            return always
+        if due is None:
+            due = entry[3] = min(f.next_due(name, self) for f in scheduled)
+        if self.step < due:
+            return always
+        entry[3] = None           # ask the scheduled fixes again after they acted
+        return everything
 
     def _advance(self) -> None:
         if self._advisor is not None and self.step % 64 == 0:
@@ -498,9 +516,14 @@ class Simulation:
         for hook in self._hooks("end_of_step"):
             hook(self)
         self._check_state()
-        for out in self.outputs.values():
-            if self.step % out.every == 0:
-                out.write(self)
+        if self._next_output is None:
+            self._next_output = min((self.step + (-self.step) % out.every
+                                     for out in self.outputs.values()), default=_NO_OUTPUT)
+        if self.step >= self._next_output:
+            self._next_output = None
+            for out in self.outputs.values():
+                if self.step % out.every == 0:
+                    out.write(self)
 
     def _check_state(self) -> None:
         s = self.state

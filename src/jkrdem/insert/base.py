@@ -34,6 +34,8 @@ from .distribution import ParticleDistributionDiscrete
 from .overlap import OverlapGrid
 from .templates import new_rng, rng_state, set_rng_state
 
+_NEVER = 1 << 62      # next_due of a fix with no insertion ahead
+
 VEL_STYLES = ("constant", "uniform", "gaussian")
 _BATCH = 10     # candidates drawn per particle at once: a particle uses its tries before the next
 
@@ -146,6 +148,11 @@ class InsertFix(Fix):
             self.end_of_run(sim)
 
     # -- one insertion step --------------------------------------------------------------
+    def next_due(self, hook: str, sim) -> int | None:
+        if hook != "pre_exchange":
+            return None
+        return self._next - 1 if self._next is not None and self._next > 0 else _NEVER
+
     def pre_exchange(self, sim) -> None:
         step = sim.step + 1
         if self._next is None or self._next != step:

@@ -60,6 +60,13 @@ class Fix:
     def end_of_run(self, sim) -> None:
         """After the last step of a run (summaries)."""
 
+    def next_due(self, hook: str, sim) -> int | None:
+        """The smallest value of ``sim.step``, as the step loop calls ``hook``, at which this
+        fix's ``hook`` may do anything; None: it may at every step. A fix on a schedule (an
+        insertion every N steps) says so, and the step loop calls it only when due. The loop
+        asks again after every call and after ``setup``, ``reset_timestep``, ``add_fix``."""
+        return None
+
     def reset_timestep(self, sim, old: int, new: int) -> None:
         """``reset_timestep``: the step counter jumps from ``old`` to ``new``; a fix with a
         schedule in step numbers shifts it by the difference (as LIGGGHTS's insertion fixes)."""

@@ -31,6 +31,11 @@ class CheckTimestep(Fix):
     def setup(self, sim) -> None:
         self._measure(sim)
 
+    def next_due(self, hook: str, sim) -> int | None:
+        if hook != "end_of_step":
+            return None
+        return sim.step + (-sim.step) % self.every
+
     def end_of_step(self, sim) -> None:
         if sim.step % self.every == 0:
             self._measure(sim)
@@ -90,6 +95,11 @@ class AdaptDiameter(Fix):
                              "variable", token=f"v_{self.variable}")
         if self._original is None:
             self._original = (sim.state.id.copy(), sim.state.radius.copy())
+
+    def next_due(self, hook: str, sim) -> int | None:
+        if hook != "pre_exchange":
+            return None
+        return sim.step + (-(sim.step + 1)) % self.every
 
     def pre_exchange(self, sim) -> None:
         # the new size takes effect before the neighbour check, as LAMMPS's pre_force hook does
