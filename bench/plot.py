@@ -26,6 +26,14 @@ def table(results: list[dict]) -> str:
             lm = sorted(r["lammps"]["pps"] for r in p["pairs"])[len(p["pairs"]) // 2]
             rows.append(f"| pour | 20k | {p['threads']} | {jk:.3g} | {lm:.3g} | "
                         f"{p['ratio_min']:.2f} | **{p['ratio_median']:.2f}** | {p['ratio_max']:.2f} | |")
+        for name in ("intruder", "psd", "small"):
+            for w in res.get(name, []):
+                against = w.get("ratio_against", "bin")
+                label = name if against == "bin" else f"{name} (vs LAMMPS {against})"
+                rows.append(f"| {label} | {w['n']} | {w['threads']} | {w['jkrdem_pps_median']:.3g} | "
+                            f"{w[f'lammps_{against}_pps_median']:.3g} | {w['ratio_min']:.2f} | "
+                            f"**{w['ratio_median']:.2f}** | {w['ratio_max']:.2f} | "
+                            f"{w['jkrdem_rss_mb']:.0f} / {w[f'lammps_{against}_rss_mb']:.0f} |")
     return "\n".join(rows)
 
 

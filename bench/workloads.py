@@ -168,7 +168,9 @@ def lammps_lines(data_file: str | Path, model: str, *, crosscheck: bool = False,
     coeff = f"{normal} damping viscoelastic {tangential}"
     neigh = [f"neighbor {SKIN} {neighbor}"]
     if neighbor == "multi" and collections:
-        neigh.append(f"neigh_modify collection/interval {collections}")
+        # as lammps_inputs/intruder.in and psd.in: size collections, ghosts per collection
+        neigh += [f"neigh_modify collection/interval {collections}",
+                  "comm_modify mode multi reduce/multi"]
     return [
         "units si", "atom_style sphere", "atom_modify map array", "boundary p p f",
         "comm_modify vel yes", "newton on", f"read_data {data_file}",
