@@ -27,6 +27,7 @@ from .integrate.fixes import Fix
 from .integrate.plan import StepPlan, plan_step
 from .neighbor import NeighborList
 from .parallel import ThreadAdvisor
+from .walls.primitive import fuse_primitive_walls
 from . import report
 
 _DEFAULT_SKIN = {"si": 0.001, "cgs": 0.1}        # LAMMPS defaults
@@ -435,6 +436,7 @@ class Simulation:
         self._next_output = None
         for fix in self.fixes.values():
             fix.setup(self)
+        fuse_primitive_walls(self.fixes.values())
         # a new model combination: its wall kernels compile in a second process meanwhile
         precompile.compile_ahead([r for fix in self.fixes.values()
                                   if hasattr(fix, "precompile_requests")

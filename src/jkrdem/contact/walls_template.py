@@ -31,54 +31,52 @@ def _add_wall_contact(i, res, f, torque):
     torque[i, 1] += res[5]
     torque[i, 2] += res[6]
 
+PLANE, CYLINDER = 0, 1   # shapes of primitive walls (``primitive_walls_forces``)
+
+
 @njit(cache=True, parallel=True)
-def plane_wall_forces(x, v, omega, radius, mass, ptype, axis, position, wall_type, wall_v,
-                      hist, coef, dt, update, f, torque):
-    """Primitive plane wall at x[axis] = position; particles on either side are pushed away
-    from it. The wall has infinite radius and mass: R* = r_i, m* = m_i, and no spin."""
-    wt = wall_type - 1
-    for i in prange(x.shape[0]):
-        d = x[i, axis] - position
-        ri = radius[i]
+def primitive_walls_forces(x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
+                           wall_v, hists, coef, dt, update, f, torque):
+    """Primitive walls of one contact model in one pass over the particles, wall after wall
+    for each particle in the order given (so the sums are those of one kernel per wall).
+
+    Wall ``w``: ``shape[w]`` PLANE at x[axis] = params[w, 0], or CYLINDER of radius
+    params[w, 0] around the line through (params[w, 1], params[w, 2]) — the two other
+    coordinates in x, y, z order — along ``axis[w]``; material type ``wall_type[w]``, plane
+    velocity ``wall_v[w]``, history rows ``hists[w]`` (one per particle). A wall has infinite
+    radius and mass: R* = r_i, m* = m_i, no spin; primitive walls act on both sides (LIGGGHTS).
+    """
+    n = x.shape[0]
+    nch = 64 if n > 4096 else 1
+    for ch in prange(nch):
+        for i in range((ch * n) // nch, ((ch + 1) * n) // nch):
+            for w in range(len(hists)):
+                _primitive_contact(i, x, v, omega, radius, mass, ptype, shape[w], axis[w],
+                                   params[w], wall_type[w], wall_v[w], hists[w], coef, dt,
+                                   update, f, torque)
+
+
+@njit(cache=True, inline="always")
+def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
+                       wall_v, hist, coef, dt, update, f, torque):
+    ri = radius[i]
+    if shape == PLANE:
+        d = x[i, axis] - params[0]
         if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
-            continue   # decided before any row views are made: most particles are far away
-        h = hist[i]
-        c = coef[ptype[i] - 1, wt]
+            return      # decided before any row views are made: most particles are far away
         sign = 1.0 if d >= 0.0 else -1.0
-        dx0 = sign if axis == 0 else 0.0
-        dx1 = sign if axis == 1 else 0.0
-        dx2 = sign if axis == 2 else 0.0
-        dist = max(abs(d), 1e-300)  # a centre exactly on the plane still gets a normal
-        res = _wall_contact(dx0 * dist, dx1 * dist, dx2 * dist, dist * dist, ri, ri, 0.0,
-                            ri, mass[i], v[i, 0], v[i, 1], v[i, 2], wall_v[0], wall_v[1], wall_v[2],
-                            omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h, c, dt, update)
-        if not res[0]:
-            continue
-        _add_wall_contact(i, res, f, torque)
-
-
-
-
-@njit(cache=True, parallel=True)
-def cylinder_wall_forces(x, v, omega, radius, mass, ptype, axis, cyl_radius, c1, c2, wall_type,
-                         hist, coef, dt, update, f, torque):
-    """Primitive cylinder wall of radius ``cyl_radius`` around the line through (c1, c2) along
-    ``axis``; a particle inside is pushed towards the axis, one outside away from it (LIGGGHTS
-    primitive walls act on both sides). R* = r_i as for every wall (spec §0)."""
-    wt = wall_type - 1
-    a1 = 1 if axis == 0 else 0
-    a2 = 1 if axis == 2 else 2
-    for i in prange(x.shape[0]):
-        p1 = x[i, a1] - c1
-        p2 = x[i, a2] - c2
+        nx = sign if axis == 0 else 0.0
+        ny = sign if axis == 1 else 0.0
+        nz = sign if axis == 2 else 0.0
+    else:
+        a1 = 1 if axis == 0 else 0
+        a2 = 1 if axis == 2 else 2
+        p1 = x[i, a1] - params[1]
+        p2 = x[i, a2] - params[2]
         rho = math.sqrt(p1 * p1 + p2 * p2)
-        d = cyl_radius - rho            # > 0 inside
-        ri = radius[i]
+        d = params[0] - rho            # > 0 inside
         if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
-            continue
-        h = hist[i]
-        c = coef[ptype[i] - 1, wt]
-        dist = max(abs(d), 1e-300)
+            return
         # unit normal from the wall to the particle: towards the axis inside, away outside
         sign = -1.0 if d >= 0.0 else 1.0
         rinv = 1.0 / max(rho, 1e-300)
@@ -87,11 +85,12 @@ def cylinder_wall_forces(x, v, omega, radius, mass, ptype, axis, cyl_radius, c1,
         nx = n1 if a1 == 0 else 0.0
         ny = n1 if a1 == 1 else (n2 if a2 == 1 else 0.0)
         nz = n2 if a2 == 2 else 0.0
-        res = _wall_contact(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0,
-                            ri, mass[i], v[i, 0], v[i, 1], v[i, 2], 0.0, 0.0, 0.0,
-                            omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h, c, dt, update)
-        if not res[0]:
-            continue
+    dist = max(abs(d), 1e-300)      # a centre exactly on the wall still gets a normal
+    res = _wall_contact(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0, ri, mass[i],
+                        v[i, 0], v[i, 1], v[i, 2], wall_v[0], wall_v[1], wall_v[2],
+                        omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, hist[i],
+                        coef[ptype[i] - 1, wall_type - 1], dt, update)
+    if res[0]:
         _add_wall_contact(i, res, f, torque)
 
 

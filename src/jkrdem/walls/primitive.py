@@ -14,6 +14,7 @@ from ..contact.compose import compose_model
 from ..contact.history import row_length
 from ..contact.model import ContactModel, parse_model
 from ..contact.table import build_table
+from ..contact.walls_template import CYLINDER, PLANE
 from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 
@@ -42,7 +43,8 @@ class PrimitiveWall(Fix):
         self.material_type = int(material_type)
         self.coef = None
         self._kernels = None
-        self._kernel = None
+        self._walls: list[PrimitiveWall] = [self]
+        self._waited = True
 
     @property
     def history_field(self) -> str:
@@ -59,7 +61,7 @@ class PrimitiveWall(Fix):
                              f"the box's types 1..{sim.ntypes}", token=str(self.material_type))
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
         self._kernels = compose_model(self.model)
-        self._kernel = getattr(self._kernels, self.kernel_name)
+        self.fuse([self])           # until fuse_primitive_walls groups the walls of a run
         width = row_length(self.model)      # only the columns this model's kernel uses
         s = sim.state
         if s.has_field(self.history_field) and s.field(self.history_field).shape[1] != width:
@@ -70,21 +72,57 @@ class PrimitiveWall(Fix):
     def remove(self, sim) -> None:
         sim.state.remove_field(self.history_field)
 
-    # the composed kernel this wall calls and its arguments (subclasses say which)
-    kernel_name = ""
-
-    def kernel_args(self, sim, update: bool) -> tuple:
+    # -- one kernel call for all primitive walls of one model ---------------------------
+    def wall_row(self) -> tuple[int, int, tuple[float, float, float], np.ndarray]:
+        """(shape, axis, parameters, velocity) of this wall for ``primitive_walls_forces``."""
         raise NotImplementedError
 
+    def fuse(self, walls: list["PrimitiveWall"]) -> None:
+        """This wall computes the contacts of ``walls`` (itself first) in one pass; an empty
+        list: another wall does this one's."""
+        self._walls = walls
+        if walls:
+            rows = [w.wall_row() for w in walls]
+            self._shape = np.array([r[0] for r in rows], dtype=np.int64)
+            self._axis = np.array([r[1] for r in rows], dtype=np.int64)
+            self._params = np.array([r[2] for r in rows], dtype=np.float64)
+            self._wall_v = np.array([r[3] for r in rows], dtype=np.float64)
+            self._types = np.array([w.material_type for w in walls], dtype=np.int64)
+
+    def kernel_args(self, sim, update: bool) -> tuple:
+        s = sim.state
+        hists = tuple(s.field(w.history_field) for w in self._walls)
+        return (s.x, s.v, s.omega, s.radius, s.mass, s.type, self._shape, self._axis,
+                self._params, self._types, self._wall_v, hists, self.coef, sim.dt, update,
+                s.f, s.torque)
+
     def precompile_requests(self, sim) -> list:
+        if not self._walls:
+            return []
         self._waited = False
-        return [(self._kernels, self.kernel_name, self.kernel_args(sim, True))]
+        return [(self._kernels, "primitive_walls_forces", self.kernel_args(sim, True))]
 
     def post_force(self, sim, update: bool) -> None:
-        if not getattr(self, "_waited", True):
-            precompile.wait_for(self._kernels, self.kernel_name)
+        if not self._walls:
+            return
+        if not self._waited:
+            precompile.wait_for(self._kernels, "primitive_walls_forces")
             self._waited = True
-        self._kernel(*self.kernel_args(sim, update))
+        self._kernels.primitive_walls_forces(*self.kernel_args(sim, update))
+
+
+def fuse_primitive_walls(fixes) -> None:
+    """Group the primitive walls by contact model: the first of each group computes the
+    group's contacts in one pass over the particles (one kernel launch per model, not per wall),
+    wall after wall in declaration order."""
+    groups: dict[str, list[PrimitiveWall]] = {}
+    for fix in fixes:
+        if isinstance(fix, PrimitiveWall):
+            groups.setdefault(fix.model.describe(), []).append(fix)
+    for walls in groups.values():
+        walls[0].fuse(walls)
+        for other in walls[1:]:
+            other.fuse([])
 
 
 class PlaneWall(PrimitiveWall):
@@ -100,13 +138,8 @@ class PlaneWall(PrimitiveWall):
         self.position = float(position)
         self.velocity = np.zeros(3)
 
-    kernel_name = "plane_wall_forces"
-
-    def kernel_args(self, sim, update: bool) -> tuple:
-        s = sim.state
-        return (s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.position,
-                self.material_type, self.velocity, s.field(self.history_field), self.coef,
-                sim.dt, update, s.f, s.torque)
+    def wall_row(self):
+        return PLANE, self.axis, (self.position, 0.0, 0.0), self.velocity
 
 
 class CylinderWall(PrimitiveWall):
@@ -126,10 +159,5 @@ class CylinderWall(PrimitiveWall):
         self.radius = float(radius)
         self.center = (float(c1), float(c2))
 
-    kernel_name = "cylinder_wall_forces"
-
-    def kernel_args(self, sim, update: bool) -> tuple:
-        s = sim.state
-        return (s.x, s.v, s.omega, s.radius, s.mass, s.type, self.axis, self.radius,
-                self.center[0], self.center[1], self.material_type, s.field(self.history_field),
-                self.coef, sim.dt, update, s.f, s.torque)
+    def wall_row(self):
+        return CYLINDER, self.axis, (self.radius, *self.center), np.zeros(3)
