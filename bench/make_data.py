@@ -8,14 +8,14 @@ bench/data/ (gitignored); each is skipped when it exists already.
 - intruder-20k: 20,000 spheres of d = 2 mm and one of d = 20 mm in a 61.6 × 61.6 mm periodic
   box: a jittered lattice (spacing 2.2 mm) with the sites around the intruder removed, settled by
   LAMMPS (lammps_inputs/settle.in: frictionless Hertz with the intruder held, then Hertz with
-  friction), a few CPU-minutes, once.
+  friction), about 6 CPU-minutes, once.
 - psd-20k: the settled polydisperse JKR bed, unpacked from the committed beds/psd-20k.data.gz
   (``--regenerate-psd`` makes it again: random sequential packing of lognormal radii, then
-  LAMMPS settling, about 10 CPU-minutes).
+  LAMMPS settling and relaxing, about 15-20 CPU-minutes).
 - small-2k: 2000 spheres on a jittered lattice (spacing 3 mm, volume fraction 0.155) in a closed
   30 × 30 mm box, at rest.
 - drum-turning.restart: the rotating drum of examples/drum, filled, settled and turned for 0.3 s
-  by jkrdem (workloads.DRUM_PREPARE), the start of both timed drum cases.
+  by jkrdem (workloads.drum_prepare_lines), the start of both timed drum cases.
 """
 from __future__ import annotations
 
