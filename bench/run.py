@@ -353,16 +353,18 @@ def main(argv=None) -> dict:
     except FileNotFoundError as exc:
         if args.suite not in ("scaling", "startup", "mesh", "drum"):
             sys.exit(f"bench/run.py: {exc}")
-    make_data.main([])
+    suites = {"all": ("startup", "beds", "pour", "scaling", "mesh"),
+              "standard": ("startup", "beds"),
+              "issue10": ("intruder", "psd", "pour", "small", "drum")}.get(args.suite, (args.suite,))
+    needs = {"beds": [SIZES[s][:-5] for s in args.sizes], "pour": ["pour-20k"],
+             "scaling": ["jkr-bed-100k"], "intruder": ["intruder-20k", "jkr-bed-20k"],
+             "psd": ["psd-20k", "jkr-bed-20k"], "small": ["small-2k"], "drum": ["drum-turning"]}
+    make_data.main(["--only", "jkr-bed-10k", *(f for name in suites for f in needs.get(name, ()))])
     results = {"machine": machine(), "args": {k: str(v) for k, v in vars(args).items()},
                "beds": [], "pour": [], "scaling": [], "mesh": [], "intruder": [], "psd": [],
                "small": [], "drum": []}
     burner = Burner(args.load) if args.load else None
     try:
-        suites = {"all": ("startup", "beds", "pour", "scaling", "mesh"),
-                  "standard": ("startup", "beds"),
-                  "issue10": ("intruder", "psd", "pour", "small", "drum")}.get(args.suite,
-                                                                               (args.suite,))
         for name in suites:
             globals()[name](args, results)
     finally:
