@@ -116,78 +116,118 @@ def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tri
     particle and contact point (mesh forces and stresses), also when the history is not updated.
     Scratch arrays are made once per chunk of particles, not per particle.
     """
-    maxc = slot_tri.shape[1]
-    hlen = slot_hist.shape[2]
     n = x.shape[0]
     for ch in prange(nchunks):
-        kt = np.empty(_KMAX, dtype=np.int64)
-        kq = np.empty((_KMAX, 3))
-        kd = np.empty(_KMAX)
-        kf = np.empty(_KMAX, dtype=np.int64)
-        nrm = np.empty((_KMAX, 3))
-        keep = np.empty(_KMAX, dtype=np.bool_)
-        src = np.empty(_KMAX, dtype=np.int64)
-        hloc = np.empty((_KMAX, hlen))
-        claimed = np.empty(maxc, dtype=np.bool_)
-        out_tri = np.empty(maxc, dtype=np.int64)
-        out_hist = np.empty((maxc, hlen))
-        out_n = np.empty((maxc, 3))
-        out_f = np.empty((maxc, 3))
-        out_q = np.empty((maxc, 3))
-        for i in range((ch * n) // nchunks, ((ch + 1) * n) // nchunks):
-            c0 = cand_start[i]
-            c1 = cand_start[i + 1]
-            if c0 == c1 and slot_tri[i, 0] == 0:
-                force_tri[i] = 0
-                continue    # slots fill from the front: no candidates and no history
-            ri = radius[i]
-            nk = _potential_contacts(x[i], ri, c0, c1, cand_tri, tris, reach, slot_tri[i],
-                                     kt, kq, kd, kf)
-            nk = _one_contact_per_point(x[i], ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nrm)
-            _match_slots(nk, kt, nrm, slot_tri[i], slot_n[i], claimed, src)
-            out_tri[:] = 0
-            out_hist[:] = 0.0
-            out_n[:] = 0.0
-            out_f[:] = 0.0
-            out_q[:] = 0.0
-            nout = 0
-            for a in range(nk):
-                h = hloc[a]
-                if src[a] >= 0:
-                    h[:] = slot_hist[i, src[a]]
-                else:
-                    h[:] = 0.0
-                t = kt[a]
-                qx, qy, qz = kq[a, 0], kq[a, 1], kq[a, 2]
-                aw = tri_vel_a[t]
-                ww = tri_vel_w[t]
-                d = max(kd[a], 1e-300)
-                res = _wall_contact(nrm[a, 0] * d, nrm[a, 1] * d, nrm[a, 2] * d, d * d, ri, ri,
-                                    0.0, ri, mass[i], v[i, 0], v[i, 1], v[i, 2],
-                                    aw[0] + ww[1] * qz - ww[2] * qy,
-                                    aw[1] + ww[2] * qx - ww[0] * qz,
-                                    aw[2] + ww[0] * qy - ww[1] * qx,
-                                    omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h,
-                                    coef[ptype[i] - 1, tri_type[t] - 1], dt, update)
-                if not res[0] or nout == maxc:
-                    continue
-                _add_wall_contact(i, res, f, torque)
-                out_tri[nout] = t + 1
-                out_hist[nout] = h
-                out_n[nout] = nrm[a]
-                out_f[nout, 0], out_f[nout, 1], out_f[nout, 2] = res[1], res[2], res[3]
-                out_q[nout, 0], out_q[nout, 1], out_q[nout, 2] = qx, qy, qz
-                nout += 1
-            force_tri[i] = out_tri
-            slot_f[i] = out_f
-            slot_q[i] = out_q
-            if update:
-                slot_tri[i] = out_tri
-                slot_hist[i] = out_hist
-                slot_n[i] = out_n
+        _mesh_chunk((ch * n) // nchunks, ((ch + 1) * n) // nchunks, x, v, omega, radius, mass,
+                    ptype, cand_start, cand_tri, tris, tri_normal, tri_type, tri_vel_a,
+                    tri_vel_w, reach, slot_tri, slot_hist, slot_n, force_tri, slot_f, slot_q,
+                    coef, dt, update, f, torque)
+
+
+@njit(cache=True)
+def _mesh_chunk(i0, i1, x, v, omega, radius, mass, ptype, cand_start, cand_tri, tris,
+                tri_normal, tri_type, tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n,
+                force_tri, slot_f, slot_q, coef, dt, update, f, torque):
+    """Particles i0..i1-1 of ``mesh_wall_forces`` (a plain compiled function: the parallel
+    loop only hands out chunks, which keeps numba's parfor passes off this body)."""
+    maxc = slot_tri.shape[1]
+    hlen = slot_hist.shape[2]
+    kt = np.empty(_KMAX, dtype=np.int64)
+    kq = np.empty((_KMAX, 3))
+    kd = np.empty(_KMAX)
+    kf = np.empty(_KMAX, dtype=np.int64)
+    nrm = np.empty((_KMAX, 3))
+    keep = np.empty(_KMAX, dtype=np.bool_)
+    src = np.empty(_KMAX, dtype=np.int64)
+    hloc = np.empty((_KMAX, hlen))
+    claimed = np.empty(maxc, dtype=np.bool_)
+    out_tri = np.empty(maxc, dtype=np.int64)
+    out_hist = np.empty((maxc, hlen))
+    out_n = np.empty((maxc, 3))
+    out_f = np.empty((maxc, 3))
+    out_q = np.empty((maxc, 3))
+    for i in range(i0, i1):
+        c0 = cand_start[i]
+        c1 = cand_start[i + 1]
+        if c0 == c1 and slot_tri[i, 0] == 0:
+            _fill1(force_tri[i], 0)
+            continue    # slots fill from the front: no candidates and no history
+        ri = radius[i]
+        nk = _potential_contacts(x[i], ri, c0, c1, cand_tri, tris, reach, slot_tri[i],
+                                 kt, kq, kd, kf)
+        nk = _one_contact_per_point(x[i], ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nrm)
+        _match_slots(nk, kt, nrm, slot_tri[i], slot_n[i], claimed, src)
+        _fill1(out_tri, 0)
+        _fill2(out_hist, 0.0)
+        _fill2(out_n, 0.0)
+        _fill2(out_f, 0.0)
+        _fill2(out_q, 0.0)
+        nout = 0
+        for a in range(nk):
+            h = hloc[a]
+            if src[a] >= 0:
+                _copy1(h, slot_hist[i, src[a]])
+            else:
+                _fill1(h, 0.0)
+            t = kt[a]
+            qx, qy, qz = kq[a, 0], kq[a, 1], kq[a, 2]
+            aw = tri_vel_a[t]
+            ww = tri_vel_w[t]
+            d = max(kd[a], 1e-300)
+            res = _wall_contact(nrm[a, 0] * d, nrm[a, 1] * d, nrm[a, 2] * d, d * d, ri, ri,
+                                0.0, ri, mass[i], v[i, 0], v[i, 1], v[i, 2],
+                                aw[0] + ww[1] * qz - ww[2] * qy,
+                                aw[1] + ww[2] * qx - ww[0] * qz,
+                                aw[2] + ww[0] * qy - ww[1] * qx,
+                                omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h,
+                                coef[ptype[i] - 1, tri_type[t] - 1], dt, update)
+            if not res[0] or nout == maxc:
+                continue
+            _add_wall_contact(i, res, f, torque)
+            out_tri[nout] = t + 1
+            _copy1(out_hist[nout], h)
+            _copy1(out_n[nout], nrm[a])
+            out_f[nout, 0], out_f[nout, 1], out_f[nout, 2] = res[1], res[2], res[3]
+            out_q[nout, 0], out_q[nout, 1], out_q[nout, 2] = qx, qy, qz
+            nout += 1
+        _copy1(force_tri[i], out_tri)
+        _copy2(slot_f[i], out_f)
+        _copy2(slot_q[i], out_q)
+        if update:
+            _copy1(slot_tri[i], out_tri)
+            _copy2(slot_hist[i], out_hist)
+            _copy2(slot_n[i], out_n)
 
 
 _KMAX = 32      # touching triangles kept before the merge; beyond, the farthest give way
+
+
+# Row copies and fills written as loops: numba's slice assignment brings its broadcasting and
+# error-message machinery (string joins) into the kernel, seconds of compile time for nothing.
+@njit(cache=True, inline="always")
+def _copy1(dst, src):
+    for k in range(dst.shape[0]):
+        dst[k] = src[k]
+
+
+@njit(cache=True, inline="always")
+def _copy2(dst, src):
+    for k in range(dst.shape[0]):
+        for m in range(dst.shape[1]):
+            dst[k, m] = src[k, m]
+
+
+@njit(cache=True, inline="always")
+def _fill1(dst, value):
+    for k in range(dst.shape[0]):
+        dst[k] = value
+
+
+@njit(cache=True, inline="always")
+def _fill2(dst, value):
+    for k in range(dst.shape[0]):
+        for m in range(dst.shape[1]):
+            dst[k, m] = value
 
 
 @njit(cache=True)
@@ -251,7 +291,7 @@ def _one_contact_per_point(p, ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nr
         if not keep[a]:
             continue
         kt[m] = kt[a]
-        kq[m] = kq[a]
+        _copy1(kq[m], kq[a])
         kd[m] = kd[a]
         kf[m] = kf[a]
         d = kd[m]
@@ -261,7 +301,7 @@ def _one_contact_per_point(p, ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nr
             nrm[m, 1] = (p[1] - kq[m, 1]) * inv
             nrm[m, 2] = (p[2] - kq[m, 2]) * inv
         else:   # centre exactly on the surface: the face normal
-            nrm[m] = tri_normal[kt[m]]
+            _copy1(nrm[m], tri_normal[kt[m]])
         m += 1
     return m
 
@@ -272,7 +312,7 @@ def _match_slots(nk, kt, nrm, slots, slot_n, claimed, src):
     same triangle first; else an ended contact whose normal is within 60° of this one's (the
     sphere rolled onto a neighbouring triangle of the same surface)."""
     maxc = slots.shape[0]
-    claimed[:] = False
+    _fill1(claimed, False)
     for a in range(nk):
         src[a] = -1
         for s in range(maxc):

@@ -19,6 +19,7 @@ import numba
 import numpy as np
 from numba import njit
 
+from ..contact import precompile
 from ..contact.compose import compose_model
 from ..contact.history import row_length
 from ..contact.model import ContactModel
@@ -159,10 +160,26 @@ class MeshWall(Fix):
             np.copyto(self._vertices_at_build, tris)
         return self._cand
 
+    def precompile_requests(self, sim) -> list:
+        """The kernel call of the coming steps (argument types only), for ``precompile``."""
+        s = sim.state
+        tris, normals, vel_a, vel_w = self._geometry()
+        i8 = np.zeros(1, dtype=np.int64)
+        rows = (np.zeros((0, MAX_CONTACTS), dtype=np.int64), np.zeros((0, MAX_CONTACTS, 3)))
+        self._waited = False
+        return [(self._kernels, "mesh_wall_forces", (
+            s.x, s.v, s.omega, s.radius, s.mass, s.type, i8, i8, tris, normals, self._tri_type,
+            vel_a, vel_w, 0.0, s.field(self._field("tri")), s.field(self._field("hist")),
+            s.field(self._field("normal")), rows[0], rows[1], rows[1], self.coef, sim.dt, True,
+            1, s.f, s.torque))]
+
     def post_force(self, sim, update: bool) -> None:
         s = sim.state
         if s.n == 0:
             return
+        if not getattr(self, "_waited", True):
+            precompile.wait_for(self._kernels, "mesh_wall_forces")
+            self._waited = True
         tris, normals, vel_a, vel_w = self._geometry()
         key = (sim.neighbor.builds, s.layout_version)
         reach = self._reach(sim, key)
