@@ -49,19 +49,25 @@ def primitive_walls_forces(x, v, omega, radius, mass, ptype, shape, axis, params
     n = x.shape[0]
     nch = 64 if n > 4096 else 1
     for ch in prange(nch):
-        for i in range((ch * n) // nch, ((ch + 1) * n) // nch):
-            for w in range(len(hists)):
-                _primitive_contact(i, x, v, omega, radius, mass, ptype, shape[w], axis[w],
-                                   params[w], wall_type[w], wall_v[w], hists[w], coef, dt,
-                                   update, f, torque)
+        i0, i1 = (ch * n) // nch, ((ch + 1) * n) // nch
+        # wall by wall within a chunk: a tuple item taken with a loop index costs ~15 ns, so
+        # once per wall, not per particle (each particle still sees the walls in order)
+        for w in range(len(hists)):
+            hist = hists[w]
+            kind, ax, wt = shape[w], axis[w], wall_type[w]
+            p0, p1, p2 = params[w, 0], params[w, 1], params[w, 2]
+            u0, u1, u2 = wall_v[w, 0], wall_v[w, 1], wall_v[w, 2]
+            for i in range(i0, i1):
+                _primitive_contact(i, x, v, omega, radius, mass, ptype, kind, ax, p0, p1, p2,
+                                   wt, u0, u1, u2, hist, coef, dt, update, f, torque)
 
 
 @njit(cache=True, inline="always")
-def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
-                       wall_v, hist, coef, dt, update, f, torque):
+def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1, p2, wall_type,
+                       u0, u1, u2, hist, coef, dt, update, f, torque):
     ri = radius[i]
     if shape == PLANE:
-        d = x[i, axis] - params[0]
+        d = x[i, axis] - p0
         if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
             return      # decided before any row views are made: most particles are far away
         sign = 1.0 if d >= 0.0 else -1.0
@@ -71,23 +77,23 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, params,
     else:
         a1 = 1 if axis == 0 else 0
         a2 = 1 if axis == 2 else 2
-        p1 = x[i, a1] - params[1]
-        p2 = x[i, a2] - params[2]
-        rho = math.sqrt(p1 * p1 + p2 * p2)
-        d = params[0] - rho            # > 0 inside
+        q1 = x[i, a1] - p1
+        q2 = x[i, a2] - p2
+        rho = math.sqrt(q1 * q1 + q2 * q2)
+        d = p0 - rho            # > 0 inside
         if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
             return
         # unit normal from the wall to the particle: towards the axis inside, away outside
         sign = -1.0 if d >= 0.0 else 1.0
         rinv = 1.0 / max(rho, 1e-300)
-        n1 = sign * p1 * rinv
-        n2 = sign * p2 * rinv
+        n1 = sign * q1 * rinv
+        n2 = sign * q2 * rinv
         nx = n1 if a1 == 0 else 0.0
         ny = n1 if a1 == 1 else (n2 if a2 == 1 else 0.0)
         nz = n2 if a2 == 2 else 0.0
     dist = max(abs(d), 1e-300)      # a centre exactly on the wall still gets a normal
     res = _wall_contact(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0, ri, mass[i],
-                        v[i, 0], v[i, 1], v[i, 2], wall_v[0], wall_v[1], wall_v[2],
+                        v[i, 0], v[i, 1], v[i, 2], u0, u1, u2,
                         omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, hist[i],
                         coef[ptype[i] - 1, wall_type - 1], dt, update)
     if res[0]:
