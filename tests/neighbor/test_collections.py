@@ -119,12 +119,10 @@ def test_one_pass_when_the_guess_fits_and_exact_when_it_does_not():
     sim.run(0)
     nl, s, box = sim.neighbor, sim.state, sim.box
     g = nl.grids
-    gcell = cells.global_cells(s.x, g.coll, g.lo, g.inv_size, g.ncell, g.offset)
-    cs, members, pos = cells.counting_sort(gcell, g.total_cells)
     ref = (nl.start.copy(), nl.j.copy(), nl.image.copy())
     for guess, chunks in ((0.0, 3), (1000.0, 1), (nl.n_pairs / s.n, 7)):
-        start, j, image, _ = cells.build_half_list(s.x, s.radius, g, cs, members, pos, box.periodic,
-                                                box.length, nl.reach + nl.skin, chunks, guess)
+        start, j, image, _ = cells.build_half_list(s.x, s.radius, g, box.periodic, box.length,
+                                                   nl.reach + nl.skin, chunks, guess)
         assert np.array_equal(start, ref[0]) and np.array_equal(j, ref[1])
         assert np.array_equal(image, ref[2])
 
@@ -178,3 +176,19 @@ def test_script_commands_set_the_collections(tmp_path):
     assert sim.neighbor.collections.mode == "auto"
     with pytest.raises(InputError, match="multi"):
         sim.command("neigh_modify collection/type 2 1 2")
+
+
+def test_history_carried_in_place_when_no_row_moved(monkeypatch):
+    """A rebuild with the rows where they were (no sort, no insertion) finds every old row
+    among the entries of the same rows, without the id-keyed sort; the result is the same."""
+    from jkrdem.neighbor import carry
+    from .test_neighbor import sheared_sim
+    sim = sheared_sim()
+    before = history_dict(sim)
+    assert len(before) > 100
+    monkeypatch.setattr(carry, "restore", None)        # the id path would fail now
+    monkeypatch.setattr(carry, "collect", None)
+    for _ in range(3):
+        sim.neighbor.force_rebuild()
+        sim.neighbor.build(sim.state, sim.box)
+    assert history_dict(sim) == before

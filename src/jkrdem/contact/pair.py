@@ -95,7 +95,11 @@ class PairInteraction:
         """Row chunks (one per thread) and side buffers for partners in other chunks, sized
         exactly for this list (at every list build or thread-count change)."""
         self.chunks = chunks
-        self._bounds = (np.arange(chunks + 1, dtype=np.int64) * n) // chunks
+        # equal shares of list entries, not of rows: the rows are sorted in space, and the
+        # contacts of a heap or a bed under a falling cloud are one stretch of them
+        targets = (np.arange(1, chunks, dtype=np.int64) * nl.n_pairs) // chunks
+        inner = np.searchsorted(nl.start, targets, side="left")
+        self._bounds = np.concatenate([[0], np.minimum(inner, n), [n]]).astype(np.int64)
         cap = 0 if chunks == 1 else int(self.kernels.side_capacity(nl.start, nl.j,
                                                                    self._bounds).max())
         self._side_j = np.zeros((chunks, cap), dtype=np.int64)

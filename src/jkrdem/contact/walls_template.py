@@ -36,7 +36,7 @@ PLANE, CYLINDER = 0, 1   # shapes of primitive walls (``primitive_walls_forces``
 
 @njit(cache=True, parallel=True)
 def primitive_walls_forces(x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
-                           wall_v, hists, coef, dt, update, f, torque):
+                           wall_v, hists, coef, dt, update, nthreads, f, torque):
     """Primitive walls of one contact model in one pass over the particles, wall after wall
     for each particle in the order given (so the sums are those of one kernel per wall).
 
@@ -48,18 +48,29 @@ def primitive_walls_forces(x, v, omega, radius, mass, ptype, shape, axis, params
     """
     n = x.shape[0]
     nch = 64 if n > 4096 else 1
-    for ch in prange(nch):
-        i0, i1 = (ch * n) // nch, ((ch + 1) * n) // nch
-        # wall by wall within a chunk: a tuple item taken with a loop index costs ~15 ns, so
-        # once per wall, not per particle (each particle still sees the walls in order)
-        for w in range(len(hists)):
-            hist = hists[w]
-            kind, ax, wt = shape[w], axis[w], wall_type[w]
-            p0, p1, p2 = params[w, 0], params[w, 1], params[w, 2]
-            u0, u1, u2 = wall_v[w, 0], wall_v[w, 1], wall_v[w, 2]
-            for i in range(i0, i1):
-                _primitive_contact(i, x, v, omega, radius, mass, ptype, kind, ax, p0, p1, p2,
-                                   wt, u0, u1, u2, hist, coef, dt, update, f, torque)
+    nthreads = max(1, min(nthreads, nch))
+    # chunks dealt out to the threads in turn: the particles near a wall are a few contiguous
+    # stretches of the spatially sorted rows
+    for t in prange(nthreads):
+        for ch in range(t, nch, nthreads):
+            _primitive_chunk((ch * n) // nch, ((ch + 1) * n) // nch, x, v, omega, radius, mass,
+                             ptype, shape, axis, params, wall_type, wall_v, hists, coef, dt,
+                             update, f, torque)
+
+
+@njit(cache=True, inline="always")
+def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
+                     wall_v, hists, coef, dt, update, f, torque):
+    # wall by wall within a chunk: a tuple item taken with a loop index costs ~15 ns, so once
+    # per wall, not per particle (each particle still sees the walls in order)
+    for w in range(len(hists)):
+        hist = hists[w]
+        kind, ax, wt = shape[w], axis[w], wall_type[w]
+        p0, p1, p2 = params[w, 0], params[w, 1], params[w, 2]
+        u0, u1, u2 = wall_v[w, 0], wall_v[w, 1], wall_v[w, 2]
+        for i in range(i0, i1):
+            _primitive_contact(i, x, v, omega, radius, mass, ptype, kind, ax, p0, p1, p2, wt,
+                               u0, u1, u2, hist, coef, dt, update, f, torque)
 
 
 @njit(cache=True, inline="always")
@@ -103,7 +114,7 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1,
 @njit(cache=True, parallel=True)
 def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tris, tri_normal,
                      tri_type, tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n,
-                     force_tri, slot_f, slot_q, coef, dt, update, nchunks, f, torque):
+                     force_tri, slot_f, slot_q, coef, dt, update, nchunks, nthreads, f, torque):
     """Contacts of the particles with triangle meshes.
 
     ``cand_start``/``cand_tri``: per particle (CSR) the triangles within reach at the last
@@ -123,11 +134,13 @@ def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tri
     Scratch arrays are made once per chunk of particles, not per particle.
     """
     n = x.shape[0]
-    for ch in prange(nchunks):
-        _mesh_chunk((ch * n) // nchunks, ((ch + 1) * n) // nchunks, x, v, omega, radius, mass,
-                    ptype, cand_start, cand_tri, tris, tri_normal, tri_type, tri_vel_a,
-                    tri_vel_w, reach, slot_tri, slot_hist, slot_n, force_tri, slot_f, slot_q,
-                    coef, dt, update, f, torque)
+    nthreads = max(1, min(nthreads, nchunks))
+    for t in prange(nthreads):          # chunks dealt out in turn: walls touch a few stretches
+        for ch in range(t, nchunks, nthreads):
+            _mesh_chunk((ch * n) // nchunks, ((ch + 1) * n) // nchunks, x, v, omega, radius,
+                        mass, ptype, cand_start, cand_tri, tris, tri_normal, tri_type,
+                        tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n, force_tri,
+                        slot_f, slot_q, coef, dt, update, f, torque)
 
 
 @njit(cache=True)

@@ -188,60 +188,111 @@ def _scan_rows(r0, r1, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset
 
 
 @njit(cache=True, parallel=True)
-def _scan_chunks(bounds, base, cap, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset,
-                 cell_start, members, pos, periodic, length, counts, out_j, out_image, used,
-                 stats):
-    for ch in prange(bounds.shape[0] - 1):
-        k = _scan_rows(bounds[ch], bounds[ch + 1], x, radius, coll, rmax, extra, lo, inv_size,
-                       ncell, offset, cell_start, members, pos, periodic, length, counts,
-                       out_j, out_image, base[ch], base[ch] + cap[ch], stats[ch])
-        used[ch] = k - base[ch]
+def _scan_chunks(todo, bounds, base, cap, x, radius, coll, rmax, extra, lo, inv_size, ncell,
+                 offset, cell_start, members, pos, periodic, length, counts, out_j, out_image,
+                 used, stats, nthreads):
+    # chunks dealt out to the threads in turn: rows are sorted in space and the dense part of
+    # a system (a heap, a bed under a falling cloud) is one contiguous stretch of them
+    nthreads = max(1, min(nthreads, todo.shape[0]))
+    for t in prange(nthreads):
+        for m in range(t, todo.shape[0], nthreads):
+            ch = todo[m]
+            # counted in a chunk-local array: neighbouring chunks' rows of ``stats`` share a
+            # cache line, and counting there on every cell visit stalled both threads
+            local = np.zeros((rmax.shape[0], 2), dtype=np.int64)
+            k = _scan_rows(bounds[ch], bounds[ch + 1], x, radius, coll, rmax, extra, lo,
+                           inv_size, ncell, offset, cell_start, members, pos, periodic, length,
+                           counts, out_j, out_image, base[ch], base[ch] + cap[ch], local)
+            for b in range(rmax.shape[0]):
+                stats[ch, b, 0] = local[b, 0]
+                stats[ch, b, 1] = local[b, 1]
+            used[ch] = k - base[ch]
 
 
 @njit(cache=True, parallel=True)
-def _compact(bounds, base, used, start, buf_j, buf_image, nl_j, nl_image):
+def _compact(bounds, base, used, start, buf_j, buf_image, second, base2, buf2_j, buf2_image,
+             nl_j, nl_image):
     for ch in prange(bounds.shape[0] - 1):
         dst = start[bounds[ch]]
-        src = base[ch]
-        for m in range(used[ch]):
-            nl_j[dst + m] = buf_j[src + m]
-            nl_image[dst + m] = buf_image[src + m]
+        if second[ch]:
+            src = base2[ch]
+            for m in range(used[ch]):
+                nl_j[dst + m] = buf2_j[src + m]
+                nl_image[dst + m] = buf2_image[src + m]
+        else:
+            src = base[ch]
+            for m in range(used[ch]):
+                nl_j[dst + m] = buf_j[src + m]
+                nl_image[dst + m] = buf_image[src + m]
 
 
-def build_half_list(x, radius, grids, cell_start, members, pos, periodic, length, extra,
-                    nchunks, per_row_guess):
+def build_half_list(x, radius, grids, periodic, length, extra, nchunks, per_row_guess,
+                    nthreads=1, previous_start=None):
     """CSR half list (start, j, image) of pairs closer than r_i + r_j + extra, and per
     collection the cells visited and particles tested in its grid (ncoll, 2).
 
-    ``grids``: the :class:`~jkrdem.neighbor.collections.Grids` the particles were sorted into;
-    ``per_row_guess``: expected entries per row (the last build's), which sizes the chunks'
-    regions so the one pass fits."""
+    ``grids``: the :class:`~jkrdem.neighbor.collections.Grids` of the particles; the chunks'
+    regions are sized from ``previous_start`` (the last list's, when the rows are the same
+    particles) or else from ``per_row_guess`` entries per row, so that one pass fits;
+    ``nthreads``: threads the chunks are dealt out to."""
+    prev = np.zeros(0, dtype=np.int64) if previous_start is None else previous_start
+    return _build(x, radius, grids.coll, grids.rmax, float(extra), grids.lo, grids.inv_size,
+                  grids.ncell, grids.offset, np.ascontiguousarray(periodic, dtype=np.bool_),
+                  np.ascontiguousarray(length, dtype=np.float64), max(1, int(nchunks)),
+                  float(per_row_guess), max(1, int(nthreads)), prev)
+
+
+@njit(cache=True)
+def _build(x, radius, coll, rmax, extra, lo, inv_size, ncell, offset, periodic, length,
+           nchunks, per_row_guess, nthreads, prev):
+    """Bin (counting sort by cell), scan in one pass into per-chunk regions (a chunk whose
+    region overflowed is scanned again into a region of the size it counted), compact to CSR."""
     n = x.shape[0]
+    gcell = global_cells(x, coll, lo, inv_size, ncell, offset)
+    cell_start, members, pos = counting_sort(gcell, offset[-1])
     nchunks = max(1, min(nchunks, n))
-    bounds = (np.arange(nchunks + 1, dtype=np.int64) * n) // nchunks
-    rows = np.diff(bounds)
-    cap = (rows * (1.25 * per_row_guess) + 64).astype(np.int64)
+    bounds = np.empty(nchunks + 1, dtype=np.int64)
+    for ch in range(nchunks + 1):
+        bounds[ch] = (ch * n) // nchunks
+    cap = np.empty(nchunks, dtype=np.int64)
+    base = np.empty(nchunks, dtype=np.int64)
+    total = 0
+    for ch in range(nchunks):
+        if prev.shape[0] == n + 1:
+            expected = prev[bounds[ch + 1]] - prev[bounds[ch]]
+        else:
+            expected = (bounds[ch + 1] - bounds[ch]) * per_row_guess
+        cap[ch] = int(1.2 * expected) + 64
+        base[ch] = total
+        total += cap[ch]
     counts = np.zeros(n, dtype=np.int64)
     used = np.zeros(nchunks, dtype=np.int64)
-    periodic = np.ascontiguousarray(periodic, dtype=np.bool_)
-    length = np.ascontiguousarray(length, dtype=np.float64)
-    args = (x, radius, grids.coll, grids.rmax, float(extra), grids.lo, grids.inv_size, grids.ncell,
-            grids.offset, cell_start, members, pos, periodic, length, counts)
-    for _ in range(2):
-        base = np.zeros(nchunks, dtype=np.int64)
-        base[1:] = np.cumsum(cap)[:-1]
-        buf_j = np.empty(int(cap.sum()), dtype=np.int32)
-        buf_image = np.empty(buf_j.shape[0], dtype=np.int8)
-        stats = np.zeros((nchunks, grids.count, 2), dtype=np.int64)
-        _scan_chunks(bounds, base, cap, *args, buf_j, buf_image, used, stats)
-        if np.all(used <= cap):
-            break
-        cap = used.copy()       # the first pass counted every chunk exactly
+    stats = np.zeros((nchunks, rmax.shape[0], 2), dtype=np.int64)
+    buf_j = np.empty(total, dtype=np.int32)
+    buf_image = np.empty(total, dtype=np.int8)
+    _scan_chunks(np.arange(nchunks), bounds, base, cap, x, radius, coll, rmax, extra, lo,
+                 inv_size, ncell, offset, cell_start, members, pos, periodic, length, counts,
+                 buf_j, buf_image, used, stats, nthreads)
+    second = used > cap
+    base2 = np.zeros(nchunks, dtype=np.int64)
+    total2 = 0
+    for ch in range(nchunks):
+        if second[ch]:
+            base2[ch] = total2
+            total2 += used[ch]      # the first pass counted it exactly
+    buf2_j = np.empty(total2, dtype=np.int32)
+    buf2_image = np.empty(total2, dtype=np.int8)
+    if total2:
+        _scan_chunks(np.flatnonzero(second), bounds, base2, used.copy(), x, radius, coll, rmax,
+                     extra, lo, inv_size, ncell, offset, cell_start, members, pos, periodic,
+                     length, counts, buf2_j, buf2_image, used, stats, nthreads)
     start = np.zeros(n + 1, dtype=np.int64)
-    np.cumsum(counts, out=start[1:])
-    nl_j = np.empty(start[-1], dtype=np.int32)
-    nl_image = np.empty(start[-1], dtype=np.int8)
-    _compact(bounds, base, used, start, buf_j, buf_image, nl_j, nl_image)
+    for i in range(n):
+        start[i + 1] = start[i] + counts[i]
+    nl_j = np.empty(start[n], dtype=np.int32)
+    nl_image = np.empty(start[n], dtype=np.int8)
+    _compact(bounds, base, used, start, buf_j, buf_image, second, base2, buf2_j, buf2_image,
+             nl_j, nl_image)
     return start, nl_j, nl_image, stats.sum(axis=0)
 
 

@@ -13,6 +13,7 @@ from . import carry, cells
 from .collections import CollectionSpec, Grids, adapt_cell_factors, make_grids
 
 SORT_EVERY = 1000        # steps between spatial sorts of the particles (LAMMPS atom_modify sort)
+_CHUNKS_PER_THREAD = 8   # list-build chunks dealt out to each thread in turn (load balance)
 
 
 class NeighborList:
@@ -83,7 +84,8 @@ class NeighborList:
     def build(self, state: ParticleState, box: Box) -> None:
         """Wrap, sort spatially when due, rebuild the list and carry the history over."""
         n = state.n
-        old = self._collect_by_saved_ids()
+        rows_kept = self._layout_built == state.layout_version and self.n_pairs > 0
+        old = (self.start, self.j, self.hist) if rows_kept else self._collect_by_saved_ids()
         periodic = box.periodic
         cells.wrap_periodic(state.x, state.image, box.lo, box.length, periodic)
         box.shrink_wrap(state.x, state.radius)
@@ -94,25 +96,33 @@ class NeighborList:
                            self._cell_factor)
         if self.sort_every > 0 and (self._steps_since_sort < 0
                                     or self._steps_since_sort >= self.sort_every):
+            if rows_kept:       # the rows are about to move: name the contacts by ids
+                old, rows_kept = self._collect_by_saved_ids(), False
             self._sort(state, grids)
-        gcell = cells.global_cells(state.x, grids.coll, grids.lo, grids.inv_size, grids.ncell,
-                                   grids.offset)
-        cell_start, members, pos = cells.counting_sort(gcell, grids.total_cells)
         per_row = self.n_pairs / max(1, self.start.shape[0] - 1) if self.builds else 8.0
+        threads = numba.get_num_threads()
         self.start, self.j, self.image, stats = cells.build_half_list(
-            state.x, state.radius, grids, cell_start, members, pos, periodic, box.length, extra,
-            numba.get_num_threads(), per_row)
+            state.x, state.radius, grids, periodic, box.length, extra,
+            _CHUNKS_PER_THREAD * threads if threads > 1 else 1, per_row, threads,
+            self.start if rows_kept else None)
         self.grids = grids
         self._cell_factor = adapt_cell_factors(
             self._cell_factor if self._cell_factor.shape[0] == grids.count
             else np.ones(grids.count), stats)
         self.hist = np.zeros((self.n_pairs, self.hist_len))
-        keys, rows, low_first = old
-        found = carry.restore(self.start, self.j, state.id, keys, rows, low_first, self.flip,
-                              self.hist)
-        if found != keys.shape[0]:
+        if rows_kept:
+            old_start, old_j, old_hist = old
+            expected = carry.kept_count(old_start, old_hist)
+            found = carry.restore_in_place(old_start, old_j, old_hist, self.start, self.j,
+                                           self.flip, self.hist) if expected else 0
+        else:
+            keys, rows, low_first = old
+            expected = keys.shape[0]
+            found = carry.restore(self.start, self.j, state.id, keys, rows, low_first,
+                                  self.flip, self.hist)
+        if found != expected:
             raise SimulationError(
-                f"{keys.shape[0] - found} contacts lost their history at a neighbour rebuild "
+                f"{expected - found} contacts lost their history at a neighbour rebuild "
                 "(a pair moved beyond the list cutoff within one rebuild interval); "
                 "the time step is probably too large or the skin too small")
         self.shifts = cells.image_shifts(box.length, periodic)

@@ -15,7 +15,6 @@ velocity changed; the displacement since the candidate build is a compiled pass;
 """
 from __future__ import annotations
 
-import numba
 import numpy as np
 from numba import njit
 
@@ -171,7 +170,7 @@ class MeshWall(Fix):
             s.x, s.v, s.omega, s.radius, s.mass, s.type, i8, i8, tris, normals, self._tri_type,
             vel_a, vel_w, 0.0, s.field(self._field("tri")), s.field(self._field("hist")),
             s.field(self._field("normal")), rows[0], rows[1], rows[1], self.coef, sim.dt, True,
-            1, s.f, s.torque))]
+            1, 1, s.f, s.torque))]
 
     def post_force(self, sim, update: bool) -> None:
         s = sim.state
@@ -189,12 +188,13 @@ class MeshWall(Fix):
             self._force_tri = np.zeros((n, MAX_CONTACTS), dtype=np.int64)
             self._force = np.zeros((n, MAX_CONTACTS, 3))
             self._point = np.zeros((n, MAX_CONTACTS, 3))
-        nchunks = max(1, min(n, 4 * numba.get_num_threads()))
+        threads = sim.threads_now
+        nchunks = max(1, min(n, 4 * threads))
         self._kernels.mesh_wall_forces(
             s.x, s.v, s.omega, s.radius, s.mass, s.type, start, cand, tris, normals,
             self._tri_type, vel_a, vel_w, reach, s.field(self._field("tri")),
             s.field(self._field("hist")), s.field(self._field("normal")), self._force_tri,
-            self._force, self._point, self.coef, sim.dt, update, nchunks, s.f, s.torque)
+            self._force, self._point, self.coef, sim.dt, update, nchunks, threads, s.f, s.torque)
         if self._track_stress:
             # force of the particles on each triangle (minus the force on the particle) and its
             # torque about the mesh's reference point, from this step's contacts

@@ -94,7 +94,7 @@ class PrimitiveWall(Fix):
         hists = tuple(s.field(w.history_field) for w in self._walls)
         return (s.x, s.v, s.omega, s.radius, s.mass, s.type, self._shape, self._axis,
                 self._params, self._types, self._wall_v, hists, self.coef, sim.dt, update,
-                s.f, s.torque)
+                sim.threads_now, s.f, s.torque)
 
     def precompile_requests(self, sim) -> list:
         if not self._walls:
