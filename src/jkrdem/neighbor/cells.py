@@ -79,11 +79,13 @@ def wrap_periodic(x, image, lo, length, periodic):
                     image[i, d] += int(k)
 
 
+_CODES = np.array([[sx, sy, sz] for sx in (-1, 0, 1) for sy in (-1, 0, 1) for sz in (-1, 0, 1)],
+                  dtype=np.float64)
+
+
 def image_shifts(length, periodic):
     """Shift vector for each image code (sx+1)*9 + (sy+1)*3 + (sz+1)."""
-    s = np.array([[sx, sy, sz] for sx in (-1, 0, 1) for sy in (-1, 0, 1) for sz in (-1, 0, 1)],
-                 dtype=np.float64)
-    return s * (length * periodic)
+    return _CODES * (length * periodic)
 
 
 @njit(cache=True, inline="always")

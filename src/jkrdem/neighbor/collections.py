@@ -17,6 +17,7 @@ its own and the larger collections only.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -131,9 +132,21 @@ def make_grids(spec: CollectionSpec, radius: np.ndarray, ptype: np.ndarray, lo: 
         remap[used[order]] = np.arange(used.size)
         coll = remap[raw]
         rmax = rmax_used[order]
-    factor = np.ones(rmax.shape[0])
-    if cell_factor is not None and len(cell_factor) == rmax.shape[0]:
-        factor[:] = cell_factor
+    factor = (tuple(float(f) for f in cell_factor)
+              if cell_factor is not None and len(cell_factor) == rmax.shape[0]
+              else (1.0,) * rmax.shape[0])
+    ncell, inv_size, offset, size = _grid_shapes(tuple(rmax.tolist()), factor, float(extra),
+                                                 tuple(np.asarray(length, dtype=float).tolist()))
+    return Grids(np.ascontiguousarray(coll, dtype=np.int64), rmax, np.asarray(lo, dtype=np.float64),
+                 ncell, inv_size, offset, size)
+
+
+@functools.lru_cache(maxsize=64)
+def _grid_shapes(rmax, factor, extra, length):
+    """Cell counts, inverse cell sizes, cell numbering offsets and cell edges of the grids
+    (cached: between builds they rarely change, and numpy on tiny arrays is slow; callers
+    must not write into them)."""
+    rmax, factor, length = np.array(rmax), np.array(factor), np.array(length)
     size = np.maximum(factor * (2.0 * rmax + extra), 1e-300)
     while True:
         ncell = np.maximum(1, np.floor(length[None, :] / size[:, None])).astype(np.int64)
@@ -144,8 +157,7 @@ def make_grids(spec: CollectionSpec, radius: np.ndarray, ptype: np.ndarray, lo: 
     inv_size = ncell / length[None, :]
     offset = np.zeros(rmax.shape[0] + 1, dtype=np.int64)
     np.cumsum(cells, out=offset[1:])
-    return Grids(np.ascontiguousarray(coll, dtype=np.int64), rmax, np.asarray(lo, dtype=np.float64),
-                 ncell, inv_size, offset, size)
+    return ncell, inv_size, offset, size
 
 
 def adapt_cell_factors(factors: np.ndarray, stats: np.ndarray) -> np.ndarray:
@@ -153,11 +165,12 @@ def adapt_cell_factors(factors: np.ndarray, stats: np.ndarray) -> np.ndarray:
     held fewer than ``SPARSE`` particles on average pays for empty cells (dilute flow, a
     collection of a few large spheres): its cells double; one above ``CROWDED`` tests too many
     far pairs: they halve (down to half the cutoff, LAMMPS' default bin size)."""
-    out = factors.copy()
-    visits = np.maximum(stats[:, 0], 1)
-    per_cell = stats[:, 1] / visits
-    grow = (per_cell < SPARSE) & (stats[:, 0] > 0)
-    shrink = per_cell > CROWDED
-    out[grow] *= 2.0
-    out[shrink] = np.maximum(0.5, out[shrink] * 0.5)
-    return np.minimum(out, 1024.0)
+    out = []
+    for f, (visits, tests) in zip(factors.tolist(), stats.tolist()):
+        per_cell = tests / max(visits, 1)
+        if visits > 0 and per_cell < SPARSE:
+            f *= 2.0
+        elif per_cell > CROWDED:
+            f = max(0.5, 0.5 * f)
+        out.append(min(f, 1024.0))
+    return np.array(out)
