@@ -163,13 +163,28 @@ def scaling(args, results):
 
 
 def startup(args, results):
+    """Time from process start to the first step, 10k bed, jkr/general with a plane wall:
+    ``cold`` with empty numba and kernel caches (everything compiled), ``new_combination`` with
+    the package's kernels cached but not this model combination's (a user's first run of a new
+    model: its pair and wall kernels compiled), ``warm`` with everything cached. Three of each,
+    medians (the machine is shared)."""
     data = str(DATA_DIR / SIZES["10k"])
-    with tempfile.TemporaryDirectory() as tmp:
-        env = {"NUMBA_CACHE_DIR": f"{tmp}/numba", "JKRDEM_CACHE_DIR": f"{tmp}/kernels"}
-        cold = run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"]
-        warm = run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"]
-    results["startup"] = {"cold_s": cold, "warm_s": warm}
-    print(f"start-up to the first step, 10k particles: cold {cold:.1f} s, warm {warm:.2f} s",
+    run_jkrdem(data, "jkr", 0, 1)        # the package's own kernels cached
+    cold, new, warm = [], [], []
+    for _ in range(3):
+        with tempfile.TemporaryDirectory() as tmp:
+            env = {"NUMBA_CACHE_DIR": f"{tmp}/numba", "JKRDEM_CACHE_DIR": f"{tmp}/kernels"}
+            cold.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
+        with tempfile.TemporaryDirectory() as tmp:
+            env = {"JKRDEM_CACHE_DIR": f"{tmp}/kernels"}
+            new.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
+            warm.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
+    med = statistics.median
+    results["startup"] = {"cold_s": med(cold), "new_combination_s": med(new), "warm_s": med(warm),
+                          "cold_all": cold, "new_combination_all": new, "warm_all": warm}
+    print(f"start-up to the first step, 10k particles (median of 3): cold {med(cold):.1f} s "
+          f"{[round(c, 1) for c in cold]}, new model combination {med(new):.1f} s "
+          f"{[round(c, 1) for c in new]}, warm {med(warm):.2f} s {[round(c, 2) for c in warm]}",
           flush=True)
 
 

@@ -29,10 +29,20 @@ class SphereData:
     omega: np.ndarray
 
 
+_NUMBER_START = frozenset("0123456789+-.")   # a row of numbers, no leading blank
+
+
 def _table(rows: list[str]) -> np.ndarray:
-    """Parse rows of numbers in C (np.loadtxt), not through a Python list of lists."""
-    table = np.loadtxt(io.StringIO("\n".join(rows)), dtype=np.float64, ndmin=2)
-    return table
+    """Rows of numbers (comments already cut) as a 2-D array: one split of the whole block
+    and one conversion in C; rows of unequal length go through np.loadtxt for its message."""
+    words = " ".join(rows).split()
+    cols = len(rows[0].split()) if rows else 0
+    if not rows or len(words) != cols * len(rows):
+        return np.loadtxt(io.StringIO("\n".join(rows)), dtype=np.float64, ndmin=2)
+    try:
+        return np.array(words, dtype=np.float64).reshape(len(rows), cols)
+    except ValueError:
+        return np.loadtxt(io.StringIO("\n".join(rows)), dtype=np.float64, ndmin=2)
 
 
 def read_sphere_data(path: str | Path) -> SphereData:
@@ -46,6 +56,9 @@ def read_sphere_data(path: str | Path) -> SphereData:
     sections: dict[str, list[str]] = {}
     current = None
     for raw in lines[1:]:                  # the first line is a title
+        if current is not None and raw[:1] in _NUMBER_START and "#" not in raw:
+            sections[current].append(raw)  # the common case, a plain row of a section
+            continue
         line = raw.split("#")[0].strip()
         head = raw.strip().split(" ")[0] if raw.strip() else ""
         if head in _SECTIONS:
