@@ -82,10 +82,10 @@ class PairInteraction:
         nl = sim.neighbor
         create = update and self.bonds_may_form(sim)
         chunks = max(1, min(sim.threads_now, s.n // 64 + 1))
-        key = (nl.start, nl.j, chunks)
-        if self._chunking is None or any(a is not b for a, b in zip(self._chunking, key)):
+        if (self._chunking is None or self._chunking[0] is not nl.start
+                or self._chunking[1] != chunks):
             self._size_chunks(s.n, nl, chunks)
-            self._chunking = key
+            self._chunking = (nl.start, chunks)     # a list build makes a new start array
         self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
                                  nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
                                  create, self._bounds, self._side_j, self._side_ft, s.f,

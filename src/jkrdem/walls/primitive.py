@@ -81,6 +81,7 @@ class PrimitiveWall(Fix):
         """This wall computes the contacts of ``walls`` (itself first) in one pass; an empty
         list: another wall does this one's."""
         self._walls = walls
+        self._hists_for = None
         if walls:
             rows = [w.wall_row() for w in walls]
             self._shape = np.array([r[0] for r in rows], dtype=np.int64)
@@ -91,7 +92,11 @@ class PrimitiveWall(Fix):
 
     def kernel_args(self, sim, update: bool) -> tuple:
         s = sim.state
-        hists = tuple(s.field(w.history_field) for w in self._walls)
+        key = (s.layout_version, s.n)
+        if self._hists_for != key:      # views of the history fields, made again when rows move
+            self._hists = tuple(s.field(w.history_field) for w in self._walls)
+            self._hists_for = key
+        hists = self._hists
         return (s.x, s.v, s.omega, s.radius, s.mass, s.type, self._shape, self._axis,
                 self._params, self._types, self._wall_v, hists, self.coef, sim.dt, update,
                 sim.threads_now, s.f, s.torque)
