@@ -92,6 +92,12 @@ def report_setup(sim) -> None:
                 for line in wall_lines(fix.id, fix.model, fix.coef, typical, material_type):
                     sim.log("  " + line)
         check_timestep(sim, first=True)
+    grids = sim.neighbor.grids
+    if grids is not None:
+        text = f"neighbour list: skin {sim.neighbor.skin:g}, {grids.describe()}"
+        if grids.count > 1 and text != getattr(sim, "_neighbor_said", None):
+            sim._neighbor_said = text
+            sim.log(text)
 
 
 def check_timestep(sim, first: bool) -> None:

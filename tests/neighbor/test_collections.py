@@ -192,3 +192,11 @@ def test_history_carried_in_place_when_no_row_moved(monkeypatch):
         sim.neighbor.force_rebuild()
         sim.neighbor.build(sim.state, sim.box)
     assert history_dict(sim) == before
+
+
+def test_the_log_says_how_the_particles_were_split():
+    sim = poly_sim(("p", "p", "f"), n=200)
+    sim.run(0)
+    lines = [m for m in sim.messages if m.startswith("neighbour list:")]
+    assert lines == ["neighbour list: skin 0.001, 4 size collections (largest radii 0.0008, "
+                     "0.00124, 0.00222, 0.004), one cell grid each, as LAMMPS neighbor multi"]

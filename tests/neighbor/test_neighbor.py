@@ -273,8 +273,10 @@ def test_static_configuration_never_rebuilds():
 
 
 def test_moving_beyond_half_the_skin_rebuilds_exactly_once():
+    """LAMMPS' schedule (``relative_check`` off): a rebuild when one particle moved skin/2."""
     v, dt = 0.101, 1e-4
     sim = lattice_sim(v_mover=v)
+    sim.neighbor.relative_check = False
     # first step after which the displacement k v dt exceeds skin/2 (here 50: 5.05e-4 > 5e-4)
     k_first = int(np.floor(0.5 * SKIN / (v * dt))) + 1
     sim.run(0)
@@ -289,3 +291,18 @@ def test_moving_beyond_half_the_skin_rebuilds_exactly_once():
     assert spy.steps == [k_first - 1, 2 * k_first - 1]
     # the moving particle stayed clear of the others: no contact was ever made
     assert not np.any(sim.neighbor.hist[:, ACTIVE])
+
+
+def test_one_particle_moving_past_resting_ones_rebuilds_after_a_whole_skin():
+    """With the relative bound (the default) a particle moving among resting ones closes in on
+    them by its own displacement only: the first rebuild comes once that exceeds the skin."""
+    v, dt = 0.101, 1e-4
+    sim = lattice_sim(v_mover=v)
+    k_first = int(np.floor(SKIN / (v * dt))) + 1           # 99: 1.0e-3 > skin
+    sim.run(0)
+    spy = BuildSpy(sim)
+    builds = sim.neighbor.builds
+    sim.run(k_first - 1)
+    assert sim.neighbor.builds == builds
+    sim.run(1)
+    assert sim.neighbor.builds == builds + 1 and spy.steps == [k_first - 1]

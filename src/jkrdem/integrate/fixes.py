@@ -7,7 +7,10 @@ returns it from ``state_dict`` and takes it back in ``load_state``.
 
 Two declarations let the step plan (``plan.py``) fuse passes: ``moves_particles`` (a fix that
 overrides ``initial_integrate`` is taken to move particles unless it says False) and
-``adds_force_only`` (a ``post_force`` that only adds forces, never reads or overwrites them)."""
+``adds_force_only`` (a ``post_force`` that only adds forces, never reads or overwrites them).
+A fix that relies on every particle staying within skin/2 of where it was at the last
+neighbour-list build (a candidate list of its own, built with the particle list) sets
+``needs_absolute_displacement``: the list then rebuilds on the largest displacement alone."""
 from __future__ import annotations
 
 import numpy as np
@@ -94,8 +97,8 @@ class NVESphere(Fix):
             fresh = sim.step_plan.drift_check and nl.x_ref.shape == s.x.shape
             moved, bad = kernels.initial_integrate_check(
                 s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
-                nl.x_ref if fresh else s.x, 0.25 * nl.skin * nl.skin if fresh else np.inf,
-                *sim.step_plan.bounds)
+                nl.x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
+                nl.relative, *sim.step_plan.bounds)
             sim.moved_hint = moved if fresh else None
             sim.bad_hint = bad
             return

@@ -2,7 +2,10 @@
 per-step checks, as numba kernels over flat arrays. Solid spheres: I = (2/5) m r²."""
 import math
 
+import numpy as np
 from numba import njit, prange
+
+from ..neighbor.cells import must_rebuild
 
 
 @njit(cache=True, parallel=True)
@@ -82,14 +85,17 @@ def max_speed(v):
 # -- fused passes (integrate/plan.py decides when they apply) --------------------------------
 @njit(cache=True, parallel=True)
 def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit, dt, x_ref,
-                            limit_sq, lo, hi):
+                            skin_sq, relative, lo, hi):
     """``initial_integrate``, the neighbour-list displacement test and the state check in one
-    pass. Returns (some particle moved more than sqrt(limit_sq) from ``x_ref``, its place at the
-    last build; how many particles are non-finite or outside [lo, hi] (±inf on open axes)).
-    Counting rather than locating keeps the loop free of branches; ``first_bad`` then finds the
-    particle in the rare case there is one."""
+    pass. Returns (the list must be rebuilt, ``neighbor.cells.must_rebuild``, for the
+    displacements since ``x_ref``, the places at the last build; how many particles are
+    non-finite or outside [lo, hi] (±inf on open axes)). Counting rather than locating keeps
+    the loop free of branches; ``first_bad`` then finds the particle in the rare case there is
+    one."""
     half = 0.5 * dt
-    hits = 0
+    dmax = 0.0
+    l0 = l1 = l2 = np.inf
+    h0 = h1 = h2 = -np.inf
     bad = 0
     lo0, lo1, lo2, hi0, hi1, hi2 = lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
     for i in prange(x.shape[0]):
@@ -118,13 +124,20 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
         d0 = x0 - x_ref[i, 0]
         d1 = x1 - x_ref[i, 1]
         d2 = x2 - x_ref[i, 2]
-        hits += d0 * d0 + d1 * d1 + d2 * d2 > limit_sq
+        dmax = max(dmax, d0 * d0 + d1 * d1 + d2 * d2)
+        l0 = min(l0, d0)
+        l1 = min(l1, d1)
+        l2 = min(l2, d2)
+        h0 = max(h0, d0)
+        h1 = max(h1, d1)
+        h2 = max(h2, d2)
         s = x0 + x1 + x2 + v0 + v1 + v2 + w0 + w1 + w2
         # every comparison is False for a NaN, and s - s is NaN for a NaN or an infinity
         ok = ((s - s == 0.0) & (x0 >= lo0) & (x0 <= hi0) & (x1 >= lo1) & (x1 <= hi1)
               & (x2 >= lo2) & (x2 <= hi2))
         bad += 1 - int(ok)
-    return hits > 0, bad
+    spread = (h0 - l0) ** 2 + (h1 - l1) ** 2 + (h2 - l2) ** 2 if x.shape[0] else 0.0
+    return must_rebuild(dmax, spread, skin_sq, relative), bad
 
 
 @njit(cache=True, parallel=True)

@@ -298,15 +298,36 @@ def _build(x, radius, coll, rmax, extra, lo, inv_size, ncell, offset, periodic, 
     return start, nl_j, nl_image, stats.sum(axis=0)
 
 
+@njit(cache=True, inline="always")
+def must_rebuild(dmax_sq, spread_sq, skin_sq, relative):
+    """Whether a pair may have closed in by more than the skin since the last build, from the
+    largest displacement |u|max (LAMMPS: 2|u|max > skin, two particles moving straight at each
+    other) and, with ``relative``, also from the box of all displacement vectors: any two lie
+    in it, so |u_i − u_j| is at most its diagonal. A cloud falling as one or a bed sliding as
+    one moves far without its pairs closing in: the tighter of the two bounds decides."""
+    bound = 4.0 * dmax_sq
+    if relative and spread_sq < bound:
+        bound = spread_sq
+    return bound > skin_sq
+
+
 @njit(cache=True, parallel=True)
-def moved_beyond(x, x_ref, limit):
-    """True when some particle moved more than ``limit`` since the last build."""
-    lsq = limit * limit
-    hits = 0
+def displacement_check(x, x_ref, skin_sq, relative):
+    """``must_rebuild`` for the displacements since ``x_ref`` (when the drift did not test
+    them already)."""
+    dmax = 0.0
+    l0 = l1 = l2 = np.inf
+    h0 = h1 = h2 = -np.inf
     for i in prange(x.shape[0]):
         d0 = x[i, 0] - x_ref[i, 0]
         d1 = x[i, 1] - x_ref[i, 1]
         d2 = x[i, 2] - x_ref[i, 2]
-        if d0 * d0 + d1 * d1 + d2 * d2 > lsq:
-            hits += 1
-    return hits > 0
+        dmax = max(dmax, d0 * d0 + d1 * d1 + d2 * d2)
+        l0 = min(l0, d0)
+        l1 = min(l1, d1)
+        l2 = min(l2, d2)
+        h0 = max(h0, d0)
+        h1 = max(h1, d1)
+        h2 = max(h2, d2)
+    spread = (h0 - l0) ** 2 + (h1 - l1) ** 2 + (h2 - l2) ** 2 if x.shape[0] else 0.0
+    return must_rebuild(dmax, spread, skin_sq, relative)

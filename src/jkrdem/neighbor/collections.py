@@ -111,7 +111,8 @@ class Grids:
         if self.count == 1:
             return "one cell grid"
         return (f"{self.count} size collections (largest radii "
-                + ", ".join(f"{r:.3g}" for r in self.rmax) + "), one cell grid each")
+                + ", ".join(f"{r:.3g}" for r in self.rmax) + "), one cell grid each, "
+                "as LAMMPS neighbor multi")
 
 
 def make_grids(spec: CollectionSpec, radius: np.ndarray, ptype: np.ndarray, lo: np.ndarray,

@@ -23,7 +23,8 @@ class NeighborList:
     it must be set before a build. ``hist`` holds one history row per list entry.
     ``every``/``delay``/``check`` are LAMMPS' ``neigh_modify``: consider a rebuild every N steps
     and not before ``delay`` steps since the last one, and with ``check`` only if some particle
-    moved more than skin/2. ``collections`` says how particles are split into size
+    moved more than skin/2 — or, tighter, only when two particles may have closed in by more
+    than the skin (``cells.must_rebuild``). ``collections`` says how particles are split into size
     collections (``collections.py``); ``sort_every`` how many steps pass between spatial sorts of
     the particle arrays (0: never; LAMMPS ``atom_modify sort``), done at the next build after.
     """
@@ -54,6 +55,11 @@ class NeighborList:
         self._cell_factor = np.ones(0)   # cell edge / cutoff per collection, adapted per build
         self._steps_since_build = 0
         self._steps_since_sort = -1     # -1: never sorted, so the first build sorts
+        # rebuild on the relative displacement bound too (cells.must_rebuild): ``relative`` is
+        # set per run, False while some fix relies on each particle staying within skin/2 of
+        # its place at the last build or with ``relative_check`` False (LAMMPS' schedule)
+        self.relative_check = True
+        self.relative = True
         self._layout_built = -1
 
     @property
@@ -79,7 +85,8 @@ class NeighborList:
             return True
         if moved is not None:
             return bool(moved)
-        return bool(cells.moved_beyond(state.x, self.x_ref, 0.5 * self.skin))
+        return bool(cells.displacement_check(state.x, self.x_ref, self.skin * self.skin,
+                                             self.relative))
 
     def build(self, state: ParticleState, box: Box) -> None:
         """Wrap, sort spatially when due, rebuild the list and carry the history over."""

@@ -34,6 +34,7 @@ MAX_CONTACTS = 4     # contacts one particle can hold with one mesh wall (3 at a
 
 class MeshWall(Fix):
     adds_force_only = True
+    needs_absolute_displacement = True      # triangle candidates are built with the list
 
     def __init__(self, id: str, model: ContactModel | str, mesh_ids, group: str = "all"):
         super().__init__(id, group)
