@@ -442,8 +442,11 @@ class Simulation:
                                   if hasattr(fix, "precompile_requests")
                                   for r in fix.precompile_requests(self)])
         self.step_plan = plan_step(self)
-        self.neighbor.relative = self.neighbor.relative_check and not any(
-            getattr(f, "needs_absolute_displacement", False) for f in self.fixes.values())
+        # a shrink-wrapped box follows the particles at rebuilds, as LAMMPS re-wraps when it
+        # re-neighbours: there the absolute displacement must trigger them
+        self.neighbor.relative = (self.neighbor.relative_check
+                                  and not self.box.shrink_wrapped.any() and not any(
+            getattr(f, "needs_absolute_displacement", False) for f in self.fixes.values()))
         self._particles_changed()
         if not self._can_resume():
             self.neighbor.build(self.state, self.box)
