@@ -474,18 +474,24 @@ class Simulation:
         else:
             s.f[:] = 0.0
             s.torque[:] = 0.0
-        for hook in self._hooks("post_force"):
+        # the set-up forces (update False) also need the parts the step plan moved into the
+        # integrator (fused gravity): there every fix's post_force is called
+        hooks = (self._hooks("post_force") if update else
+                 [f.post_force for f in self.fixes.values()
+                  if type(f).post_force is not Fix.post_force])
+        for hook in hooks:
             hook(self, update)
 
     def _hooks(self, name: str) -> list:
         """The fixes' ``name`` methods to call in this step, in fix order: base-class no-ops
-        are left out, and a fix on a schedule (``Fix.next_due``) only when due. Listed once
+        and fixes idle in it for this run (``Fix.idle_in``) are left out, and a fix on a schedule (``Fix.next_due``) only when due. Listed once
         (``add_fix``, ``unfix``, set-up and ``reset_timestep`` start again), so a step does no
         Python work for fixes that have nothing to do in it."""
         entry = self._hook_cache.get(name)
         if entry is None:
             base = getattr(Fix, name)
-            fixes = [f for f in self.fixes.values() if getattr(type(f), name) is not base]
+            fixes = [f for f in self.fixes.values()
+                     if getattr(type(f), name) is not base and not f.idle_in(name, self)]
             every_step = [f for f in fixes if f.next_due(name, self) is None]
             entry = self._hook_cache[name] = [
                 [getattr(f, name) for f in every_step], [getattr(f, name) for f in fixes],

@@ -19,6 +19,9 @@ from ..core.errors import InputError
 from . import kernels
 
 
+_UNBOUNDED = (np.full(3, -np.inf), np.full(3, np.inf))
+
+
 class Fix:
     """Base class. ``group`` is the name of a particle group ('all' by default)."""
 
@@ -63,6 +66,12 @@ class Fix:
     def end_of_run(self, sim) -> None:
         """After the last step of a run (summaries)."""
 
+    def idle_in(self, hook: str, sim) -> bool:
+        """True when this fix's ``hook`` does nothing in the steps of this run (another fix
+        or the step plan does its work): the step loop then leaves it out. Asked when the
+        step loop lists the hooks, after ``setup``."""
+        return False
+
     def next_due(self, hook: str, sim) -> int | None:
         """The smallest value of ``sim.step``, as the step loop calls ``hook``, at which this
         fix's ``hook`` may do anything; None: it may at every step. A fix on a schedule (an
@@ -95,15 +104,32 @@ class NVESphere(Fix):
         if sim.step_plan.integrator is self:
             nl = sim.neighbor
             fresh = sim.step_plan.drift_check and nl.x_ref.shape == s.x.shape
+            if fresh:
+                ref_lo, ref_hi = self._reference_box(nl.x_ref)
+            else:       # displacements not tracked: every particle is checked
+                ref_lo, ref_hi = _UNBOUNDED
             moved, bad = kernels.initial_integrate_check(
                 s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
                 nl.x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
-                nl.relative, *sim.step_plan.bounds)
+                nl.relative, *sim.step_plan.bounds, ref_lo, ref_hi)
             sim.moved_hint = moved if fresh else None
             sim.bad_hint = bad
             return
         kernels.initial_integrate(s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
                                   bit, sim.dt)
+
+    def _reference_box(self, x_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The box of the places at the last list build, padded outwards by far more than the
+        round-off of x_ref + u (``initial_integrate_check``); made once per build."""
+        if getattr(self, "_ref", None) is not x_ref:
+            if x_ref.shape[0]:
+                lo, hi = x_ref.min(axis=0), x_ref.max(axis=0)
+                pad = 1e-12 * np.maximum(np.abs(lo), np.abs(hi)) + 1e-300
+                self._ref_box = (lo - pad, hi + pad)
+            else:
+                self._ref_box = _UNBOUNDED
+            self._ref = x_ref
+        return self._ref_box
 
     def final_integrate(self, sim) -> None:
         s = sim.state
@@ -130,6 +156,9 @@ class Gravity(Fix):
         if d.shape != (3,) or norm == 0.0:
             raise InputError(f"gravity direction must be a nonzero 3-vector, got {direction}")
         self.acceleration = float(magnitude) * d / norm
+
+    def idle_in(self, hook: str, sim) -> bool:
+        return hook == "post_force" and self.id in sim.step_plan.fused_gravity
 
     def post_force(self, sim, update: bool) -> None:
         if update and self.id in sim.step_plan.fused_gravity:

@@ -85,19 +85,22 @@ def max_speed(v):
 # -- fused passes (integrate/plan.py decides when they apply) --------------------------------
 @njit(cache=True, parallel=True)
 def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit, dt, x_ref,
-                            skin_sq, relative, lo, hi):
+                            skin_sq, relative, lo, hi, ref_lo, ref_hi):
     """``initial_integrate``, the neighbour-list displacement test and the state check in one
     pass. Returns (the list must be rebuilt, ``neighbor.cells.must_rebuild``, for the
-    displacements since ``x_ref``, the places at the last build; how many particles are
-    non-finite or outside [lo, hi] (±inf on open axes)). Counting rather than locating keeps
-    the loop free of branches; ``first_bad`` then finds the particle in the rare case there is
-    one."""
+    displacements since ``x_ref``, the places at the last build; 1 if some particle may be
+    non-finite or outside [lo, hi] (±inf on open axes), else 0).
+
+    The check costs no comparison per particle: a non-finite value turns the sum of
+    ``s * 0`` into NaN, and every position lies in [ref_lo + min u, ref_hi + max u], the box
+    of the places at the last build (``ref_lo``, ``ref_hi``, padded outwards) widened by the
+    range of the displacements u that the rebuild test tracks anyway. Only when that box
+    reaches beyond [lo, hi] must ``first_bad`` look at each particle."""
     half = 0.5 * dt
     dmax = 0.0
     l0 = l1 = l2 = np.inf
     h0 = h1 = h2 = -np.inf
-    bad = 0
-    lo0, lo1, lo2, hi0, hi1, hi2 = lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
+    nan_sum = 0.0
     for i in prange(x.shape[0]):
         m = mass[i]
         a = half / m if mask[i] & groupbit != 0 else 0.0
@@ -124,6 +127,7 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
         d0 = x0 - x_ref[i, 0]
         d1 = x1 - x_ref[i, 1]
         d2 = x2 - x_ref[i, 2]
+        # min/max calls: numba's parallel loop recognises reductions only in that form
         dmax = max(dmax, d0 * d0 + d1 * d1 + d2 * d2)
         l0 = min(l0, d0)
         l1 = min(l1, d1)
@@ -131,13 +135,14 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
         h0 = max(h0, d0)
         h1 = max(h1, d1)
         h2 = max(h2, d2)
-        s = x0 + x1 + x2 + v0 + v1 + v2 + w0 + w1 + w2
-        # every comparison is False for a NaN, and s - s is NaN for a NaN or an infinity
-        ok = ((s - s == 0.0) & (x0 >= lo0) & (x0 <= hi0) & (x1 >= lo1) & (x1 <= hi1)
-              & (x2 >= lo2) & (x2 <= hi2))
-        bad += 1 - int(ok)
-    spread = (h0 - l0) ** 2 + (h1 - l1) ** 2 + (h2 - l2) ** 2 if x.shape[0] else 0.0
-    return must_rebuild(dmax, spread, skin_sq, relative), bad
+        nan_sum += (((x0 + x1) + (x2 + v0)) + ((v1 + v2) + (w0 + w1)) + w2) * 0.0
+    if x.shape[0] == 0:
+        return False, 0
+    spread = (h0 - l0) ** 2 + (h1 - l1) ** 2 + (h2 - l2) ** 2
+    inside = (nan_sum == 0.0 and ref_lo[0] + l0 >= lo[0] and ref_lo[1] + l1 >= lo[1]
+              and ref_lo[2] + l2 >= lo[2] and ref_hi[0] + h0 <= hi[0]
+              and ref_hi[1] + h1 <= hi[1] and ref_hi[2] + h2 <= hi[2])
+    return must_rebuild(dmax, spread, skin_sq, relative), 0 if inside else 1
 
 
 @njit(cache=True, parallel=True)

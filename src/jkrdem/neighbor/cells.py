@@ -111,80 +111,125 @@ def _wrap(c, n):
     return c
 
 
+@njit(cache=True, inline="always")
+def _min_image(d, half, length, code, step):
+    if d > half:
+        return d - length, code - step
+    if d < -half:
+        return d + length, code + step
+    return d, code
+
+
 @njit(cache=True)
 def _scan_rows(r0, r1, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset, cell_start,
                members, pos, periodic, length, counts, out_j, out_image, k, end, stats):
     """Entries of rows r0..r1-1 written from ``k`` on (only while below ``end``; counted
     always). Returns the position after the last entry counted. ``stats[b]`` counts the cells
     visited and the particles tested in the grid of collection ``b`` (how well its cell size
-    fits the local density)."""
+    fits the local density).
+
+    The cells of one grid row that a particle overlaps are consecutive in the numbering, so
+    their members are one stretch of ``members`` (up to three where the row wraps around a
+    periodic axis: each stretch then has one image shift). In its own collection a particle
+    only takes members after itself (``pos``): those are the ones in higher-numbered cells and
+    after it in its own, the half stencil. Where a grid is too short along a periodic axis for
+    one image per stretch, every pair takes the nearest image instead."""
     ncoll = rmax.shape[0]
     half0, half1, half2 = 0.5 * length[0], 0.5 * length[1], 0.5 * length[2]
     for i in range(r0, r1):
         xi0, xi1, xi2 = x[i, 0], x[i, 1], x[i, 2]
         ri = radius[i]
         a = coll[i]
-        own = -1
         first_in_own = pos[i] + 1
         start_k = k
         for b in range(a, ncoll):
             cut = ri + rmax[b] + extra
-            x0, x1 = _cell_range(xi0, cut, lo[0], inv_size[b, 0], ncell[b, 0], periodic[0])
-            y0, y1 = _cell_range(xi1, cut, lo[1], inv_size[b, 1], ncell[b, 1], periodic[1])
-            z0, z1 = _cell_range(xi2, cut, lo[2], inv_size[b, 2], ncell[b, 2], periodic[2])
             nx, ny, nz = ncell[b, 0], ncell[b, 1], ncell[b, 2]
+            # nearest image per pair on a periodic axis whose grid is shorter than the reach
+            # of a range plus two cells: one cell could then hold both images of a neighbour
+            c_lim = 2.0 * (2.0 * rmax[b] + extra) * 1.01
+            near0 = periodic[0] and length[0] <= c_lim + 2.0 * length[0] / nx
+            near1 = periodic[1] and length[1] <= c_lim + 2.0 * length[1] / ny
+            near2 = periodic[2] and length[2] <= c_lim + 2.0 * length[2] / nz
+            x0, x1 = _cell_range(xi0, cut, lo[0], inv_size[b, 0], nx, periodic[0])
+            y0, y1 = _cell_range(xi1, cut, lo[1], inv_size[b, 1], ny, periodic[1])
+            z0, z1 = _cell_range(xi2, cut, lo[2], inv_size[b, 2], nz, periodic[2])
+            own = -1
             if b == a:
                 own = offset[a] + ((_cell_coord(xi2, lo[2], inv_size[a, 2], nz) * ny
                                     + _cell_coord(xi1, lo[1], inv_size[a, 1], ny)) * nx
                                    + _cell_coord(xi0, lo[0], inv_size[a, 0], nx))
             for cz in range(z0, z1 + 1):
                 z = _wrap(cz, nz)
+                code_z = 1 if cz < 0 else (-1 if cz >= nz else 0)
                 for cy in range(y0, y1 + 1):
                     row = offset[b] + (z * ny + _wrap(cy, ny)) * nx
-                    for cx in range(x0, x1 + 1):
-                        gc = row + _wrap(cx, nx)
-                        p0 = cell_start[gc]
+                    code_y = 3 if cy < 0 else (-3 if cy >= ny else 0)
+                    # the stretches of the row: cells x0..-1 (wrapped from the far end),
+                    # 0..nx-1, nx..x1 (wrapped from the near end)
+                    for part in range(3):
+                        if part == 0:
+                            s0, s1, code_x = x0, min(x1, -1), 9
+                        elif part == 1:
+                            s0, s1, code_x = max(x0, 0), min(x1, nx - 1), 0
+                        else:
+                            s0, s1, code_x = max(x0, nx), x1, -9
+                        if s1 < s0:
+                            continue
+                        g0 = row + _wrap(s0, nx)
+                        g1 = g0 + (s1 - s0)
                         if b == a:
-                            if gc < own:
+                            if g1 < own:
                                 continue
-                            if gc == own:
-                                p0 = first_in_own
-                        p1 = cell_start[gc + 1]
-                        stats[b, 0] += 1
+                            stats[b, 0] += g1 - max(g0, own) + 1
+                        else:
+                            stats[b, 0] += g1 - g0 + 1
+                        p0 = cell_start[g0]
+                        p1 = cell_start[g1 + 1]
+                        if b == a and p0 < first_in_own:
+                            p0 = first_in_own
+                        if p1 <= p0:
+                            continue
                         stats[b, 1] += p1 - p0
-                        for p in range(p0, p1):
-                            j = members[p]
-                            code = 13
-                            d0 = xi0 - x[j, 0]
-                            d1 = xi1 - x[j, 1]
-                            d2 = xi2 - x[j, 2]
-                            if periodic[0]:
-                                if d0 > half0:
-                                    d0 -= length[0]
-                                    code -= 9
-                                elif d0 < -half0:
-                                    d0 += length[0]
-                                    code += 9
-                            if periodic[1]:
-                                if d1 > half1:
-                                    d1 -= length[1]
-                                    code -= 3
-                                elif d1 < -half1:
-                                    d1 += length[1]
-                                    code += 3
-                            if periodic[2]:
-                                if d2 > half2:
-                                    d2 -= length[2]
-                                    code -= 1
-                                elif d2 < -half2:
-                                    d2 += length[2]
-                                    code += 1
-                            c = ri + radius[j] + extra
-                            if d0 * d0 + d1 * d1 + d2 * d2 < c * c:
-                                if k < end:
-                                    out_j[k] = j
-                                    out_image[k] = code
-                                k += 1
+                        code = 13 + code_x + code_y + code_z
+                        sh0 = length[0] * (code_x // 9)
+                        sh1 = length[1] * (code_y // 3)
+                        sh2 = length[2] * code_z
+                        if near0 or near1 or near2:
+                            for p in range(p0, p1):
+                                j = members[p]
+                                d0 = xi0 - x[j, 0]
+                                d1 = xi1 - x[j, 1]
+                                d2 = xi2 - x[j, 2]
+                                cj = 13
+                                if periodic[0]:
+                                    d0, cj = _min_image(d0, half0, length[0], cj, 9)
+                                if periodic[1]:
+                                    d1, cj = _min_image(d1, half1, length[1], cj, 3)
+                                if periodic[2]:
+                                    d2, cj = _min_image(d2, half2, length[2], cj, 1)
+                                c = ri + radius[j] + extra
+                                if d0 * d0 + d1 * d1 + d2 * d2 < c * c:
+                                    if k < end:
+                                        out_j[k] = j
+                                        out_image[k] = cj
+                                    k += 1
+                        else:
+                            for p in range(p0, p1):
+                                j = members[p]
+                                d0 = xi0 - x[j, 0]
+                                d1 = xi1 - x[j, 1]
+                                d2 = xi2 - x[j, 2]
+                                if code != 13:
+                                    d0 += sh0
+                                    d1 += sh1
+                                    d2 += sh2
+                                c = ri + radius[j] + extra
+                                if d0 * d0 + d1 * d1 + d2 * d2 < c * c:
+                                    if k < end:
+                                        out_j[k] = j
+                                        out_image[k] = code
+                                    k += 1
         counts[i] = k - start_k
     return k
 

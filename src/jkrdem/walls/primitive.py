@@ -107,6 +107,9 @@ class PrimitiveWall(Fix):
         self._waited = False
         return [(self._kernels, "primitive_walls_forces", self.kernel_args(sim, True))]
 
+    def idle_in(self, hook: str, sim) -> bool:
+        return hook == "post_force" and not self._walls     # another wall computes this one
+
     def post_force(self, sim, update: bool) -> None:
         if not self._walls:
             return

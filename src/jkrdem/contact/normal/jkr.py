@@ -35,10 +35,13 @@ def sqrt_contact_radius(delta, R, cjkr, t_guess):
     if not (t > 0.0 and 4.0 * t * t * t > cjkr * R):
         # cold start: an upper bound of the root (one of the two terms dominates δ + C t)
         t = max((2.0 * cjkr * R) ** (1.0 / 3.0), (2.0 * R * max(delta, 0.0)) ** 0.25)
+    # the root of t⁴ − C R t − δ R (the equation times R: one division per iteration)
+    cr = cjkr * R
+    dr = delta * R
     for _ in range(_MAX_NEWTON):
         t2 = t * t
-        g = t2 * t2 / R - cjkr * t - delta
-        dg = 4.0 * t2 * t / R - cjkr
+        g = t2 * t2 - cr * t - dr
+        dg = 4.0 * t2 * t - cr
         step = g / dg
         t -= step
         # Newton converges quadratically: after a step of relative size 1e-8 the error is
