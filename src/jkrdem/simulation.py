@@ -23,6 +23,7 @@ from .core.materials import Materials
 from .core.state import ParticleState
 from .core.units import get_units
 from .integrate import kernels
+from .neighbor import carry
 from .integrate.fixes import Fix
 from .integrate.plan import StepPlan, plan_step
 from .neighbor import NeighborList
@@ -442,6 +443,19 @@ class Simulation:
                                   if hasattr(fix, "precompile_requests")
                                   for r in fix.precompile_requests(self)])
         self.step_plan = plan_step(self)
+        # kernels every run with steps calls (the drift and kick, the end-of-run state check
+        # and contact count) are loaded here, in the set-up, as LAMMPS sets up before its loop
+        if self.step_plan.integrator is not None:
+            self.step_plan.integrator.warm_up(self)
+        nl = self.neighbor
+        kernels.warm(kernels.first_bad, (s.x, s.v, s.omega, self.box.lo, self.box.hi,
+                                         self.box.fixed))
+        kernels.warm(contact_counts, (s.x, s.radius, nl.start, nl.j, nl.image, nl.shifts,
+                                      nl.hist))
+        # and the history carry of a rebuild that kept the rows (not the set-up build's)
+        kernels.warm(carry.kept_count, (nl.start, nl.hist))
+        kernels.warm(carry.restore_in_place, (nl.start, nl.j, nl.hist, nl.start, nl.j, nl.flip,
+                                              nl.hist))
         # a shrink-wrapped box follows the particles at rebuilds, as LAMMPS re-wraps when it
         # re-neighbours: there the absolute displacement must trigger them
         self.neighbor.relative = (self.neighbor.relative_check
@@ -449,7 +463,7 @@ class Simulation:
             getattr(f, "needs_absolute_displacement", False) for f in self.fixes.values()))
         self._particles_changed()
         if not self._can_resume():
-            self.neighbor.build(self.state, self.box)
+            self.neighbor.build(self.state, self.box, self.threads_now)
             self._compute_forces(update=False)
         self._report_pending = s.n == 0     # reported when insertion brings the first ones
         report.report_setup(self)
@@ -520,7 +534,7 @@ class Simulation:
         if self.state.layout_version != self._layout_seen:
             self._particles_changed()
         if self.neighbor.needs_rebuild(self.state, self.moved_hint):
-            self.neighbor.build(self.state, self.box)
+            self.neighbor.build(self.state, self.box, self.threads_now)
         self._compute_forces(update=True)
         for hook in self._hooks("final_integrate"):
             hook(self)

@@ -216,11 +216,11 @@ class BuildSpy:
         self.steps = []
         sim.neighbor.build = self
 
-    def __call__(self, state, box):
+    def __call__(self, state, box, threads=None):
         before = history_dict(self.sim)
         if self.shuffle is not None:
             state.permute(self.shuffle.permutation(state.n))
-        self.inner(state, box)
+        self.inner(state, box, threads)
         self.pairs.append((before, history_dict(self.sim)))
         self.steps.append(self.sim.step)
 

@@ -99,24 +99,51 @@ class NVESphere(Fix):
     moves_particles = True
 
     def initial_integrate(self, sim) -> None:
+        kernel, args = self._drift_call(sim)
+        if kernel is kernels.initial_integrate_check:
+            moved, bad = kernel(*args)
+            sim.moved_hint = moved if self._fresh else None
+            sim.bad_hint = bad
+        else:
+            kernel(*args)
+
+    def final_integrate(self, sim) -> None:
+        kernel, args = self._kick_call(sim)
+        kernel(*args)
+
+    def warm_up(self, sim) -> None:
+        """Load (or compile) this run's drift and kick kernels during the set-up, so that the
+        first step runs at the speed of the others (each cached kernel takes ~10 ms to load)."""
+        for kernel, args in (self._drift_call(sim), self._kick_call(sim)):
+            kernels.warm(kernel, args)
+
+    def _drift_call(self, sim) -> tuple:
         s = sim.state
         bit = sim.group_bit(self.group)
-        if sim.step_plan.integrator is self:
-            nl = sim.neighbor
-            fresh = sim.step_plan.drift_check and nl.x_ref.shape == s.x.shape
-            if fresh:
-                ref_lo, ref_hi = self._reference_box(nl.x_ref)
-            else:       # displacements not tracked: every particle is checked
-                ref_lo, ref_hi = _UNBOUNDED
-            moved, bad = kernels.initial_integrate_check(
-                s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
-                nl.x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
-                nl.relative, *sim.step_plan.bounds, ref_lo, ref_hi)
-            sim.moved_hint = moved if fresh else None
-            sim.bad_hint = bad
-            return
-        kernels.initial_integrate(s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
-                                  bit, sim.dt)
+        if sim.step_plan.integrator is not self:
+            return kernels.initial_integrate, (s.x, s.v, s.omega, s.f, s.torque, s.mass,
+                                               s.radius, s.mask, bit, sim.dt)
+        nl = sim.neighbor
+        fresh = self._fresh = sim.step_plan.drift_check and nl.x_ref.shape == s.x.shape
+        if fresh:
+            ref_lo, ref_hi = self._reference_box(nl.x_ref)
+        else:       # displacements not tracked: every particle is checked
+            ref_lo, ref_hi = _UNBOUNDED
+        return kernels.initial_integrate_check, (
+            s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
+            nl.x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
+            nl.relative, *sim.step_plan.bounds, ref_lo, ref_hi)
+
+    def _kick_call(self, sim) -> tuple:
+        s = sim.state
+        plan = sim.step_plan
+        bit = sim.group_bit(self.group)
+        if plan.integrator is self and plan.gravity_bit:
+            return kernels.final_integrate_gravity, (s.v, s.omega, s.f, s.torque, s.mass,
+                                                     s.radius, s.mask, bit, sim.dt,
+                                                     plan.gravity, plan.gravity_bit)
+        return kernels.final_integrate, (s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
+                                         bit, sim.dt)
 
     def _reference_box(self, x_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The box of the places at the last list build, padded outwards by far more than the
@@ -130,17 +157,6 @@ class NVESphere(Fix):
                 self._ref_box = _UNBOUNDED
             self._ref = x_ref
         return self._ref_box
-
-    def final_integrate(self, sim) -> None:
-        s = sim.state
-        plan = sim.step_plan
-        bit = sim.group_bit(self.group)
-        if plan.integrator is self and plan.gravity_bit:
-            kernels.final_integrate_gravity(s.v, s.omega, s.f, s.torque, s.mass, s.radius,
-                                            s.mask, bit, sim.dt, plan.gravity, plan.gravity_bit)
-            return
-        kernels.final_integrate(s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit,
-                                sim.dt)
 
 
 class Gravity(Fix):

@@ -2,10 +2,23 @@
 per-step checks, as numba kernels over flat arrays. Solid spheres: I = (2/5) m r²."""
 import math
 
+import numba
 import numpy as np
 from numba import njit, prange
 
 from ..neighbor.cells import must_rebuild
+
+
+def warm(kernel, args) -> None:
+    """Load ``kernel`` for these arguments' types now (from the disk cache, or compile it), so
+    that a run's set-up, not its first step, pays for it (~10 ms per cached kernel). A kernel
+    loaded already is left alone (typing the arguments alone takes ~0.1 ms)."""
+    if kernel.overloads:
+        return
+    try:
+        kernel.compile(tuple(numba.typeof(a) for a in args))
+    except Exception:       # numba internals changed: the first call compiles it instead
+        pass
 
 
 @njit(cache=True, parallel=True)

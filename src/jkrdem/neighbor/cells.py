@@ -17,6 +17,7 @@ one pass into regions sized from the previous build (a region that overflows is 
 its exact size, which the first pass counted). The list is CSR by row ``i`` with the periodic
 image that brings ``j`` next to ``i`` encoded as 0..26 (see ``image_shifts``).
 """
+import functools
 import math
 
 import numpy as np
@@ -85,7 +86,12 @@ _CODES = np.array([[sx, sy, sz] for sx in (-1, 0, 1) for sy in (-1, 0, 1) for sz
 
 def image_shifts(length, periodic):
     """Shift vector for each image code (sx+1)*9 + (sy+1)*3 + (sz+1)."""
-    return _CODES * (length * periodic)
+    return _image_shifts(tuple((np.asarray(length, dtype=np.float64) * periodic).tolist())).copy()
+
+
+@functools.lru_cache(maxsize=16)
+def _image_shifts(period):
+    return _CODES * np.array(period)
 
 
 @njit(cache=True, inline="always")
@@ -136,6 +142,18 @@ def _scan_rows(r0, r1, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset
     one image per stretch, every pair takes the nearest image instead."""
     ncoll = rmax.shape[0]
     half0, half1, half2 = 0.5 * length[0], 0.5 * length[1], 0.5 * length[2]
+    seg_first = np.empty(3, dtype=np.int64)
+    seg_len = np.empty(3, dtype=np.int64)
+    seg_code = np.empty(3, dtype=np.int64)
+    seg_shift = np.empty(3)
+    # nearest image per pair in a grid shorter along a periodic axis than the reach of a
+    # range plus two cells: one cell could then hold both images of a neighbour
+    nearest = np.zeros(ncoll, dtype=np.bool_)
+    for b in range(ncoll):
+        c_lim = 2.0 * (2.0 * rmax[b] + extra) * 1.01
+        for d in range(3):
+            if periodic[d] and length[d] <= c_lim + 2.0 * length[d] / ncell[b, d]:
+                nearest[b] = True
     for i in range(r0, r1):
         xi0, xi1, xi2 = x[i, 0], x[i, 1], x[i, 2]
         ri = radius[i]
@@ -145,12 +163,6 @@ def _scan_rows(r0, r1, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset
         for b in range(a, ncoll):
             cut = ri + rmax[b] + extra
             nx, ny, nz = ncell[b, 0], ncell[b, 1], ncell[b, 2]
-            # nearest image per pair on a periodic axis whose grid is shorter than the reach
-            # of a range plus two cells: one cell could then hold both images of a neighbour
-            c_lim = 2.0 * (2.0 * rmax[b] + extra) * 1.01
-            near0 = periodic[0] and length[0] <= c_lim + 2.0 * length[0] / nx
-            near1 = periodic[1] and length[1] <= c_lim + 2.0 * length[1] / ny
-            near2 = periodic[2] and length[2] <= c_lim + 2.0 * length[2] / nz
             x0, x1 = _cell_range(xi0, cut, lo[0], inv_size[b, 0], nx, periodic[0])
             y0, y1 = _cell_range(xi1, cut, lo[1], inv_size[b, 1], ny, periodic[1])
             z0, z1 = _cell_range(xi2, cut, lo[2], inv_size[b, 2], nz, periodic[2])
@@ -159,25 +171,34 @@ def _scan_rows(r0, r1, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset
                 own = offset[a] + ((_cell_coord(xi2, lo[2], inv_size[a, 2], nz) * ny
                                     + _cell_coord(xi1, lo[1], inv_size[a, 1], ny)) * nx
                                    + _cell_coord(xi0, lo[0], inv_size[a, 0], nx))
+            # the stretches of a row: cells x0..-1 (wrapped from the far end), 0..nx-1 and
+            # nx..x1 (wrapped from the near end); the same for every row
+            nseg = 0
+            for part in range(3):
+                if part == 0:
+                    s0, s1, code_x, shift = x0, min(x1, -1), 9, length[0]
+                elif part == 1:
+                    s0, s1, code_x, shift = max(x0, 0), min(x1, nx - 1), 0, 0.0
+                else:
+                    s0, s1, code_x, shift = max(x0, nx), x1, -9, -length[0]
+                if s0 <= s1:
+                    seg_first[nseg] = _wrap(s0, nx)
+                    seg_len[nseg] = s1 - s0
+                    seg_code[nseg] = code_x
+                    seg_shift[nseg] = shift
+                    nseg += 1
             for cz in range(z0, z1 + 1):
                 z = _wrap(cz, nz)
                 code_z = 1 if cz < 0 else (-1 if cz >= nz else 0)
+                sh2 = length[2] if cz < 0 else (-length[2] if cz >= nz else 0.0)
                 for cy in range(y0, y1 + 1):
                     row = offset[b] + (z * ny + _wrap(cy, ny)) * nx
                     code_y = 3 if cy < 0 else (-3 if cy >= ny else 0)
-                    # the stretches of the row: cells x0..-1 (wrapped from the far end),
-                    # 0..nx-1, nx..x1 (wrapped from the near end)
-                    for part in range(3):
-                        if part == 0:
-                            s0, s1, code_x = x0, min(x1, -1), 9
-                        elif part == 1:
-                            s0, s1, code_x = max(x0, 0), min(x1, nx - 1), 0
-                        else:
-                            s0, s1, code_x = max(x0, nx), x1, -9
-                        if s1 < s0:
-                            continue
-                        g0 = row + _wrap(s0, nx)
-                        g1 = g0 + (s1 - s0)
+                    sh1 = length[1] if cy < 0 else (-length[1] if cy >= ny else 0.0)
+                    for sg in range(nseg):
+                        code_x = seg_code[sg]
+                        g0 = row + seg_first[sg]
+                        g1 = g0 + seg_len[sg]
                         if b == a:
                             if g1 < own:
                                 continue
@@ -192,10 +213,8 @@ def _scan_rows(r0, r1, x, radius, coll, rmax, extra, lo, inv_size, ncell, offset
                             continue
                         stats[b, 1] += p1 - p0
                         code = 13 + code_x + code_y + code_z
-                        sh0 = length[0] * (code_x // 9)
-                        sh1 = length[1] * (code_y // 3)
-                        sh2 = length[2] * code_z
-                        if near0 or near1 or near2:
+                        sh0 = seg_shift[sg]
+                        if nearest[b]:
                             for p in range(p0, p1):
                                 j = members[p]
                                 d0 = xi0 - x[j, 0]

@@ -98,6 +98,7 @@ class Grids:
     inv_size: np.ndarray       # (ncoll, 3)
     offset: np.ndarray         # (ncoll + 1,) int64
     size: np.ndarray = field(default=None)   # (ncoll,) cell edge
+    key: tuple | None = None   # what a one-collection grid was made from (``make_grids``)
 
     @property
     def count(self) -> int:
@@ -116,11 +117,26 @@ class Grids:
 
 
 def make_grids(spec: CollectionSpec, radius: np.ndarray, ptype: np.ndarray, lo: np.ndarray,
-               length: np.ndarray, extra: float, cell_factor=None) -> Grids:
+               length: np.ndarray, extra: float, cell_factor=None, previous=None) -> Grids:
     """Collections of the particles and a grid per collection with cells of edge
-    ``cell_factor[c]`` × (2 r_max + extra) of that collection (1 where not given)."""
-    raw = spec.assign(radius, ptype)
+    ``cell_factor[c]`` × (2 r_max + extra) of that collection (1 where not given).
+    ``previous``: the last build's grids, returned again when nothing they depend on changed
+    (one collection of the same particles in the same box)."""
     n = radius.shape[0]
+    if spec.mode == "auto" and n:
+        r_max = float(radius.max())
+        if r_max <= AUTO_RATIO * float(radius.min()):
+            # one collection: the common monodisperse case, without the per-particle arrays
+            key = (n, r_max, tuple(np.asarray(lo, dtype=float).tolist()),
+                   tuple(np.asarray(length, dtype=float).tolist()), float(extra),
+                   None if cell_factor is None else tuple(float(f) for f in cell_factor))
+            if previous is not None and previous.key == key:
+                return previous
+            grids = _grids(np.zeros(n, dtype=np.int64), np.array([r_max]), lo, length, extra,
+                           cell_factor)
+            grids.key = key
+            return grids
+    raw = spec.assign(radius, ptype)
     if n == 0 or not raw.any():
         rmax = np.array([float(radius.max()) if n else 0.0])
         coll = np.zeros(n, dtype=np.int64)
@@ -133,6 +149,10 @@ def make_grids(spec: CollectionSpec, radius: np.ndarray, ptype: np.ndarray, lo: 
         remap[used[order]] = np.arange(used.size)
         coll = remap[raw]
         rmax = rmax_used[order]
+    return _grids(coll, rmax, lo, length, extra, cell_factor)
+
+
+def _grids(coll, rmax, lo, length, extra, cell_factor) -> Grids:
     factor = (tuple(float(f) for f in cell_factor)
               if cell_factor is not None and len(cell_factor) == rmax.shape[0]
               else (1.0,) * rmax.shape[0])

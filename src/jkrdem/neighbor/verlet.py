@@ -61,6 +61,7 @@ class NeighborList:
         self.relative_check = True
         self.relative = True
         self._layout_built = -1
+        self._period = None             # (box lengths, periodic axes) of ``shifts``
 
     @property
     def n_pairs(self) -> int:
@@ -88,28 +89,34 @@ class NeighborList:
         return bool(cells.displacement_check(state.x, self.x_ref, self.skin * self.skin,
                                              self.relative))
 
-    def build(self, state: ParticleState, box: Box) -> None:
-        """Wrap, sort spatially when due, rebuild the list and carry the history over."""
+    def build(self, state: ParticleState, box: Box, threads: int | None = None) -> None:
+        """Wrap, sort spatially when due, rebuild the list and carry the history over.
+        ``threads``: numba's thread count now (asking numba costs ~15 µs)."""
         n = state.n
         rows_kept = self._layout_built == state.layout_version and self.n_pairs > 0
         old = (self.start, self.j, self.hist) if rows_kept else self._collect_by_saved_ids()
         periodic = box.periodic
-        cells.wrap_periodic(state.x, state.image, box.lo, box.length, periodic)
+        any_periodic = bool(periodic.any())
+        if any_periodic:
+            cells.wrap_periodic(state.x, state.image, box.lo, box.length, periodic)
         box.shrink_wrap(state.x, state.radius)
-        rmax = float(state.radius.max()) if n else 0.0
+        length = box.length
         extra = self.reach + self.skin
-        self._check_periodic_size(box, periodic, 2.0 * rmax + extra)
-        grids = make_grids(self.collections, state.radius, state.type, box.lo, box.length, extra,
-                           self._cell_factor)
+        if any_periodic:
+            rmax = float(state.radius.max()) if n else 0.0
+            self._check_periodic_size(box, periodic, 2.0 * rmax + extra)
+        grids = make_grids(self.collections, state.radius, state.type, box.lo, length, extra,
+                           self._cell_factor, self.grids)
         if self.sort_every > 0 and (self._steps_since_sort < 0
                                     or self._steps_since_sort >= self.sort_every):
             if rows_kept:       # the rows are about to move: name the contacts by ids
                 old, rows_kept = self._collect_by_saved_ids(), False
             self._sort(state, grids)
         per_row = self.n_pairs / max(1, self.start.shape[0] - 1) if self.builds else 8.0
-        threads = numba.get_num_threads()
+        if threads is None:
+            threads = numba.get_num_threads()
         self.start, self.j, self.image, stats = cells.build_half_list(
-            state.x, state.radius, grids, periodic, box.length, extra,
+            state.x, state.radius, grids, periodic, length, extra,
             _CHUNKS_PER_THREAD * threads if threads > 1 else 1, per_row, threads,
             self.start if rows_kept else None)
         self.grids = grids
@@ -132,7 +139,10 @@ class NeighborList:
                 f"{expected - found} contacts lost their history at a neighbour rebuild "
                 "(a pair moved beyond the list cutoff within one rebuild interval); "
                 "the time step is probably too large or the skin too small")
-        self.shifts = cells.image_shifts(box.length, periodic)
+        period = (tuple(length.tolist()), tuple(periodic.tolist()))
+        if period != self._period:      # the shifts change only with the box
+            self.shifts = cells.image_shifts(length, periodic)
+            self._period = period
         self.x_ref = state.x.copy()
         self._layout_built = state.layout_version
         self._saved_ids = state.id.copy()
