@@ -95,6 +95,8 @@ class Simulation:
         self.bad_hint = None         # bad particles this step, when the drift counted them
         self._hook_cache: dict = {}
         self._next_output = None     # step of the next dump/thermo line (None: work it out)
+        self.kick_pending = False    # the last step's kick waits for the next drift (plan.py)
+        self._run_end = 0            # the step the current run ends on (its last kick is made)
         self.threads_now = 1         # numba threads of the running step (read once per change)
 
     # -- messages -------------------------------------------------------------------------
@@ -351,6 +353,7 @@ class Simulation:
             for out in list(self.outputs.values()):
                 out.start_run(self)
             start = time.perf_counter()
+            self._run_end = self.step + steps
             if steps:
                 show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
                 if show:
@@ -369,7 +372,15 @@ class Simulation:
                 report.run_summary(self, steps, time.perf_counter() - start)
             self._remember_resume_point()
         finally:
+            self._make_pending_kick()       # an interrupted run leaves a consistent state
+            self._run_end = 0
             numba.set_num_threads(previous)
+
+    def _make_pending_kick(self) -> None:
+        if self.kick_pending:
+            self.kick_pending = False
+            for hook in self._hooks("final_integrate"):
+                hook(self)
 
     def add_output(self, output_id: str, output) -> None:
         """A dump or thermo output: ``start_run``/``write``/``end_run``/``close``, ``every``."""
@@ -536,21 +547,35 @@ class Simulation:
         if self.neighbor.needs_rebuild(self.state, self.moved_hint):
             self.neighbor.build(self.state, self.box, self.threads_now)
         self._compute_forces(update=True)
-        for hook in self._hooks("final_integrate"):
-            hook(self)
+        finals = self._hooks("final_integrate")
+        if not self.step_plan.defer_kick:
+            for hook in finals:
+                hook(self)
         self.step += 1
         self.time += self.dt
-        for hook in self._hooks("end_of_step"):
+        ends = self._hooks("end_of_step")
+        if self.step_plan.defer_kick:
+            # the kick waits for the next drift unless something looks at this step's end
+            if ends or self.step >= self._run_end or self.step >= self._output_step():
+                for hook in finals:
+                    hook(self)
+            else:
+                self.kick_pending = True
+        for hook in ends:
             hook(self)
         self._check_state()
-        if self._next_output is None:
-            self._next_output = min((self.step + (-self.step) % out.every
-                                     for out in self.outputs.values()), default=_NO_OUTPUT)
-        if self.step >= self._next_output:
+        if self.step >= self._output_step():
             self._next_output = None
             for out in self.outputs.values():
                 if self.step % out.every == 0:
                     out.write(self)
+
+    def _output_step(self) -> int:
+        """The next step at which some dump or thermo output writes."""
+        if self._next_output is None:
+            self._next_output = min((self.step + (-self.step) % out.every
+                                     for out in self.outputs.values()), default=_NO_OUTPUT)
+        return self._next_output
 
     def _check_state(self) -> None:
         s = self.state

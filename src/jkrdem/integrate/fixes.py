@@ -102,6 +102,7 @@ class NVESphere(Fix):
         kernel, args = self._drift_call(sim)
         if kernel is kernels.initial_integrate_check:
             moved, bad = kernel(*args)
+            sim.kick_pending = False
             sim.moved_hint = moved if self._fresh else None
             sim.bad_hint = bad
         else:
@@ -129,10 +130,12 @@ class NVESphere(Fix):
             ref_lo, ref_hi = self._reference_box(nl.x_ref)
         else:       # displacements not tracked: every particle is checked
             ref_lo, ref_hi = _UNBOUNDED
+        plan = sim.step_plan
         return kernels.initial_integrate_check, (
             s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
             nl.x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
-            nl.relative, *sim.step_plan.bounds, ref_lo, ref_hi)
+            nl.relative, *plan.bounds, ref_lo, ref_hi, sim.kick_pending, plan.gravity,
+            plan.gravity_bit)
 
     def _kick_call(self, sim) -> tuple:
         s = sim.state

@@ -98,9 +98,11 @@ def max_speed(v):
 # -- fused passes (integrate/plan.py decides when they apply) --------------------------------
 @njit(cache=True, parallel=True)
 def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit, dt, x_ref,
-                            skin_sq, relative, lo, hi, ref_lo, ref_hi):
+                            skin_sq, relative, lo, hi, ref_lo, ref_hi, kick, g, gbit):
     """``initial_integrate``, the neighbour-list displacement test and the state check in one
-    pass. Returns (the list must be rebuilt, ``neighbor.cells.must_rebuild``, for the
+    pass; with ``kick``, the last step's ``final_integrate_gravity`` (``g``, ``gbit``) first,
+    particle by particle (the step loop deferred it: ``integrate/plan.py``), with the same
+    operations in the same order, so the numbers are those of two passes. Returns (the list must be rebuilt, ``neighbor.cells.must_rebuild``, for the
     displacements since ``x_ref``, the places at the last build; 1 if some particle may be
     non-finite or outside [lo, hi] (±inf on open axes), else 0).
 
@@ -114,19 +116,39 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
     l0 = l1 = l2 = np.inf
     h0 = h1 = h2 = -np.inf
     nan_sum = 0.0
+    g0, g1, g2 = g[0], g[1], g[2]
     for i in prange(x.shape[0]):
         m = mass[i]
         a = half / m if mask[i] & groupbit != 0 else 0.0
         b = 2.5 * a / (radius[i] * radius[i])
-        v0 = v[i, 0] + a * f[i, 0]
-        v1 = v[i, 1] + a * f[i, 1]
-        v2 = v[i, 2] + a * f[i, 2]
+        f0, f1, f2 = f[i, 0], f[i, 1], f[i, 2]
+        v0, v1, v2 = v[i, 0], v[i, 1], v[i, 2]
+        w0, w1, w2 = omega[i, 0], omega[i, 1], omega[i, 2]
+        t0, t1, t2 = torque[i, 0], torque[i, 1], torque[i, 2]
+        if kick:
+            if gbit != 0:
+                gm = m if mask[i] & gbit != 0 else 0.0
+                f0 = f0 + gm * g0
+                f1 = f1 + gm * g1
+                f2 = f2 + gm * g2
+                f[i, 0] = f0
+                f[i, 1] = f1
+                f[i, 2] = f2
+            v0 += a * f0
+            v1 += a * f1
+            v2 += a * f2
+            w0 += b * t0
+            w1 += b * t1
+            w2 += b * t2
+        v0 += a * f0
+        v1 += a * f1
+        v2 += a * f2
         v[i, 0] = v0
         v[i, 1] = v1
         v[i, 2] = v2
-        w0 = omega[i, 0] + b * torque[i, 0]
-        w1 = omega[i, 1] + b * torque[i, 1]
-        w2 = omega[i, 2] + b * torque[i, 2]
+        w0 += b * t0
+        w1 += b * t1
+        w2 += b * t2
         omega[i, 0] = w0
         omega[i, 1] = w1
         omega[i, 2] = w2

@@ -14,7 +14,11 @@ fixes declare:
   are summed is all that changes;
 - the blow-up check (non-finite values, particles outside a fixed box) rides on the drift
   whenever there is one ``nve/sphere``: it sees the mid-step state, and a value that turns bad
-  in the kick is caught by the next drift (and by the check at the end of the run).
+  in the kick is caught by the next drift (and by the check at the end of the run);
+- the kick itself rides on the next step's drift (``defer_kick``) when no other fix has an
+  ``initial_integrate`` or ``final_integrate``: the step loop defers it whenever nothing looks
+  at the particles in between (no ``end_of_step`` fix due, no output due, not the run's last
+  step), so a step makes one pass over the particles' arrays instead of two.
 """
 from __future__ import annotations
 
@@ -44,6 +48,7 @@ class StepPlan:
     gravity_bit: int = 0                     # group of the fused gravity (0: none fused)
     fused_gravity: tuple[str, ...] = ()      # IDs of the gravity fixes the kick applies
     bounds: tuple = (np.full(3, -np.inf), np.full(3, np.inf))   # fixed box (±inf where open)
+    defer_kick: bool = False                 # the kick may wait for the next drift
 
 
 def plan_step(sim) -> StepPlan:
@@ -55,6 +60,9 @@ def plan_step(sim) -> StepPlan:
     box = sim.box
     plan.bounds = (np.where(box.fixed, box.lo, -np.inf), np.where(box.fixed, box.hi, np.inf))
     plan.drift_check = not any(moves_particles(f) for f in fixes if f is not nve[0])
+    plan.defer_kick = not any(
+        type(f).initial_integrate is not Fix.initial_integrate
+        or type(f).final_integrate is not Fix.final_integrate for f in fixes if f is not nve[0])
     gravity = [f for f in fixes if isinstance(f, Gravity)]
     if (gravity and len({f.group for f in gravity}) == 1
             and all(adds_force_only(f) for f in fixes)):
