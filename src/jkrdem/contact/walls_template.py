@@ -71,22 +71,24 @@ def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, para
         kind, ax, wt = shape[w], axis[w], wall_type[w]
         p0, p1, p2 = params[w, 0], params[w, 1], params[w, 2]
         u0, u1, u2 = wall_v[w, 0], wall_v[w, 1], wall_v[w, 2]
+        k = 0
         if kind == PLANE:
             # the few particles near a plane (or still in contact with it) listed first by a
             # loop without branches: most of a box's particles are far from each wall, and a
             # branch per particle and wall cost more than the contacts (a third of the walls'
             # time in the small benchmark)
-            k = 0
             for i in range(i0, i1):
                 near[k] = i
                 k += (abs(x[i, ax] - p0) < radius[i]) | (hist[i, ACTIVE] != 0.0)
-            for q in range(k):
-                _primitive_contact(near[q], x, v, omega, radius, mass, ptype, kind, ax, p0, p1,
-                                   p2, wt, u0, u1, u2, hist, coef, dt, update, f, torque)
         else:
             for i in range(i0, i1):
-                _primitive_contact(i, x, v, omega, radius, mass, ptype, kind, ax, p0, p1, p2,
-                                   wt, u0, u1, u2, hist, coef, dt, update, f, torque)
+                near[k] = i
+                k += 1
+        # one call site: the contact law is inlined here, and a second copy doubled the
+        # kernel's compile time
+        for q in range(k):
+            _primitive_contact(near[q], x, v, omega, radius, mass, ptype, kind, ax, p0, p1, p2,
+                               wt, u0, u1, u2, hist, coef, dt, update, f, torque)
 
 
 @njit(cache=True, inline="always")
