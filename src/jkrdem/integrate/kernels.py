@@ -134,21 +134,16 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
                 f[i, 0] = f0
                 f[i, 1] = f1
                 f[i, 2] = f2
+        for _ in range(2 if kick else 1):   # the deferred half kick, then this step's
             v0 += a * f0
             v1 += a * f1
             v2 += a * f2
             w0 += b * t0
             w1 += b * t1
             w2 += b * t2
-        v0 += a * f0
-        v1 += a * f1
-        v2 += a * f2
         v[i, 0] = v0
         v[i, 1] = v1
         v[i, 2] = v2
-        w0 += b * t0
-        w1 += b * t1
-        w2 += b * t2
         omega[i, 0] = w0
         omega[i, 1] = w1
         omega[i, 2] = w2
