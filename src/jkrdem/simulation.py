@@ -509,9 +509,10 @@ class Simulation:
 
     def _hooks(self, name: str) -> list:
         """The fixes' ``name`` methods to call in this step, in fix order: base-class no-ops
-        and fixes idle in it for this run (``Fix.idle_in``) are left out, and a fix on a schedule (``Fix.next_due``) only when due. Listed once
-        (``add_fix``, ``unfix``, set-up and ``reset_timestep`` start again), so a step does no
-        Python work for fixes that have nothing to do in it."""
+        and fixes idle in it for this run (``Fix.idle_in``) are left out, and a fix on a
+        schedule (``Fix.next_due``) is called only when due. Listed once (``add_fix``,
+        ``unfix``, set-up and ``reset_timestep`` start again), so a step does no Python work
+        for fixes that have nothing to do in it."""
         entry = self._hook_cache.get(name)
         if entry is None:
             base = getattr(Fix, name)
