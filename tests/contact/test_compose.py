@@ -47,9 +47,11 @@ _PROBE = textwrap.dedent("""
     th = JKRTheory(W, e_star(), 0.5e-3)
     place_pair(sim, 1e-3, 1e-3, gap=-1e-6 * th.delta_c)
     sim.run(0)
-    kernel = sim.pair.kernels.pair_forces
+    kernel = sim.pair.kernels._pair_chunk
+    from jkrdem.contact.drivers import pair_forces
     print(json.dumps({{"f_over_fc": normal_force_on_1(sim) / th.Fc,
                       "hits": sum(kernel.stats.cache_hits.values()),
+                      "loop_misses": sum(pair_forces.stats.cache_misses.values()),
                       "file": sim.pair.kernels.__file__}}))
 """)
 
@@ -74,3 +76,5 @@ def test_changed_model_is_not_served_stale_code(tmp_path):
     assert jkr["f_over_fc"] == pytest.approx(-8 / 9, abs=1e-5)
     assert hertz["file"] != jkr["file"] and jkr["hits"] == 0
     assert again["f_over_fc"] == jkr["f_over_fc"] and again["hits"] >= 1
+    # the parallel loop is shared by every combination: compiled with hertz, loaded for jkr
+    assert hertz["loop_misses"] == 1 and jkr["loop_misses"] == 0

@@ -111,7 +111,8 @@ def compose_model(model) -> ModuleType:
 
 @functools.lru_cache(maxsize=None)
 def compose(normal: str, tangential: str, rolling: str = "off", cohesion: str = "off") -> ModuleType:
-    """Kernel module (``pair_forces``, ``plane_wall_forces``, ...) for one model combination."""
+    """Kernel module (``_pair_chunk``, ``_primitive_chunk``, ``_mesh_chunk``, ...) for one model
+    combination."""
     source = kernel_source(normal, tangential, rolling, cohesion)
     extra = "".join(f"__{kind}_{name}" for kind, name in (("rolling", rolling),
                                                          ("cohesion", cohesion)) if name != "off")

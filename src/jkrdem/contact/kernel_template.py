@@ -15,7 +15,7 @@ plain models run the code (and touch the history columns) they ran before those 
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from jkrdem.contact.coefficients import DISABLE_N, DISABLE_T, MU, TANG_REDUCE
 from jkrdem.contact.history import (ACTIVE, BOND as BOND_COL, CONTACT_END, MR0, MR1, MR2, RADIUS,
@@ -130,42 +130,12 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, ti0, ti1, ti2, tj0, tj1, tj2)
 
 
-@njit(cache=True, parallel=True)
-def pair_forces(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
-                hist, coef, dt, update, create, bounds, side_j, side_ft, f, torque):
-    """Overwrite f and torque with the pair forces and torques.
-
-    Rows are split into chunks (``bounds``), one per thread. A chunk owns its rows: it zeroes
-    them and adds straight into them, for i and for a partner j among its own rows; a partner
-    in another chunk's rows gets its force and torque written to the chunk's side buffer
-    (``side_j``, ``side_ft``, sized by ``side_capacity`` for the list), which is added once all
-    chunks are done. Rows are sorted in space, so few pairs cross a chunk border: no per-thread
-    copy of f to zero and reduce. ``create``: bonds may form in this step (``cohesion bond``).
-
-    The parallel loop only hands out chunks: numba's parfor passes and the gufunc it builds
-    would otherwise work through the whole inlined contact law, which doubled the compile
-    time of a new model combination (15 s against 7 s) for no speed."""
-    nchunks = bounds.shape[0] - 1
-    used = np.zeros(nchunks, dtype=np.int64)
-    for ch in prange(nchunks):
-        used[ch] = _pair_chunk(bounds[ch], bounds[ch + 1], x, v, omega, radius, mass, ptype,
-                               nl_start, nl_j, nl_image, shifts, hist, coef, dt, update, create,
-                               side_j[ch], side_ft[ch], f, torque)
-    for ch in range(nchunks):
-        for m in range(used[ch]):
-            j = side_j[ch, m]
-            f[j, 0] += side_ft[ch, m, 0]
-            f[j, 1] += side_ft[ch, m, 1]
-            f[j, 2] += side_ft[ch, m, 2]
-            torque[j, 0] += side_ft[ch, m, 3]
-            torque[j, 1] += side_ft[ch, m, 4]
-            torque[j, 2] += side_ft[ch, m, 5]
-
-
 @njit(cache=True)
 def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
                 hist, coef, dt, update, create, side_j, side_ft, f, t):
-    """Rows i0..i1-1 of ``pair_forces`` (the contact law inlined); returns the side entries."""
+    """Rows i0..i1-1 of ``drivers.pair_forces`` (the contact law inlined): zeroes the rows' f
+    and t, adds their contacts, and returns how many side entries it wrote (partners j in
+    another chunk's rows)."""
     for i in range(i0, i1):
         for d in range(3):
             f[i, d] = 0.0

@@ -1,7 +1,7 @@
 """The geometry half of the mesh-wall contacts, the same for every contact model: which
 candidate triangles a sphere touches, one contact per surface point, and which history slot each
 contact continues. A plain module (not composed per model combination), so it is compiled once
-and cached for all of them; ``walls_template.mesh_wall_forces`` calls it and adds the contact law.
+and cached for all of them; ``walls_template._mesh_chunk`` calls it and adds the contact law.
 """
 import math
 

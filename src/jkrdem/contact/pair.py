@@ -6,6 +6,7 @@ import numpy as np
 
 from ..neighbor.carry import fit_history
 from .compose import compose_model
+from .drivers import chunk_address, pair_chunk_args, pair_forces
 from .history import BOND, row_length
 from .model import ContactModel, parse_model
 from .table import build_table, coarse_graining_issues, max_reach
@@ -82,14 +83,18 @@ class PairInteraction:
         nl = sim.neighbor
         create = update and self.bonds_may_form(sim)
         chunks = max(1, min(sim.threads_now, s.n // 64 + 1))
+        args = (s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j, nl.image,
+                nl.shifts, nl.hist, self.coef, sim.dt, update, create)
         if (self._chunking is None or self._chunking[0] is not nl.start
-                or self._chunking[1] != chunks):
+                or self._chunking[1] != chunks or self._chunking[2] is not self.kernels):
+            # a list build makes a new start array; the chunk's address goes with the
+            # argument arrays it was compiled for
             self._size_chunks(s.n, nl, chunks)
-            self._chunking = (nl.start, chunks)     # a list build makes a new start array
-        self.kernels.pair_forces(s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j,
-                                 nl.image, nl.shifts, nl.hist, self.coef, sim.dt, update,
-                                 create, self._bounds, self._side_j, self._side_ft, s.f,
-                                 s.torque)
+            self._chunk = chunk_address(self.kernels._pair_chunk, pair_chunk_args(
+                *args, self._bounds, self._side_j, self._side_ft, s.f, s.torque))
+            self._chunking = (nl.start, chunks, self.kernels)
+        pair_forces(self._chunk, *args, self._bounds, self._side_j, self._side_ft, s.f,
+                    s.torque)
 
     def _size_chunks(self, n: int, nl, chunks: int) -> None:
         """Row chunks (one per thread) and side buffers for partners in other chunks, sized

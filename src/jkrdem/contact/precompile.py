@@ -1,7 +1,8 @@
 """Compile a new model combination's wall kernels in a second process, beside the first.
 
-The first run of a model combination compiles its pair kernel and each wall kernel it uses,
-one after the other (numba holds the interpreter while it compiles): about 7 s and 5 s for
+The first run of a model combination compiles its pair chunk function and each wall chunk
+function it uses (``drivers`` holds the parallel loops, compiled once for all combinations),
+one after the other (numba holds the interpreter while it compiles): about 4 s and 2 s for
 ``jkr/general``. The kernels are cached on disk (``cache=True``), so a second process can
 compile the wall kernels for the exact argument types of the coming calls while this one
 compiles the pair kernel; this process then loads them from the cache. The start-up of a new

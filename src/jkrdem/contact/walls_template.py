@@ -8,7 +8,7 @@ contact point enters the relative velocity through the partner slots ``vj``.
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from jkrdem.contact.history import ACTIVE
 from jkrdem.contact.kernel_template import _contact_core
@@ -33,14 +33,15 @@ def _add_wall_contact(i, res, f, torque):
     torque[i, 1] += res[5]
     torque[i, 2] += res[6]
 
-PLANE, CYLINDER = 0, 1   # shapes of primitive walls (``primitive_walls_forces``)
+PLANE, CYLINDER = 0, 1   # shapes of primitive walls (``_primitive_chunk``)
 
 
-@njit(cache=True, parallel=True)
-def primitive_walls_forces(x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
-                           wall_v, hists, coef, dt, update, nthreads, f, torque):
-    """Primitive walls of one contact model in one pass over the particles, wall after wall
-    for each particle in the order given (so the sums are those of one kernel per wall).
+@njit(cache=True)
+def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
+                     wall_v, hists, coef, dt, update, f, torque):
+    """Particles i0..i1-1 against the primitive walls of one contact model, wall after wall
+    for each particle in the order given (so the sums are those of one kernel per wall); called
+    by ``drivers.primitive_walls_forces``.
 
     Wall ``w``: ``shape[w]`` PLANE at x[axis] = params[w, 0], or CYLINDER of radius
     params[w, 0] around the line through (params[w, 1], params[w, 2]) — the two other
@@ -48,21 +49,6 @@ def primitive_walls_forces(x, v, omega, radius, mass, ptype, shape, axis, params
     velocity ``wall_v[w]``, history rows ``hists[w]`` (one per particle). A wall has infinite
     radius and mass: R* = r_i, m* = m_i, no spin; primitive walls act on both sides (LIGGGHTS).
     """
-    n = x.shape[0]
-    nch = 64 if n > 4096 else 1
-    nthreads = max(1, min(nthreads, nch))
-    # chunks dealt out to the threads in turn: the particles near a wall are a few contiguous
-    # stretches of the spatially sorted rows
-    for t in prange(nthreads):
-        for ch in range(t, nch, nthreads):
-            _primitive_chunk((ch * n) // nch, ((ch + 1) * n) // nch, x, v, omega, radius, mass,
-                             ptype, shape, axis, params, wall_type, wall_v, hists, coef, dt,
-                             update, f, torque)
-
-
-@njit(cache=True, inline="always")
-def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
-                     wall_v, hists, coef, dt, update, f, torque):
     # wall by wall within a chunk: a tuple item taken with a loop index costs ~15 ns, so once
     # per wall, not per particle (each particle still sees the walls in order)
     near = np.empty(i1 - i0, dtype=np.int64)
@@ -89,6 +75,7 @@ def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, para
         for q in range(k):
             _primitive_contact(near[q], x, v, omega, radius, mass, ptype, kind, ax, p0, p1, p2,
                                wt, u0, u1, u2, hist, coef, dt, update, f, torque)
+    return i1 - i0      # an int64 result, as the driver's call expects
 
 
 @njit(cache=True, inline="always")
@@ -132,11 +119,12 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1,
         _add_wall_contact(i, res, f, torque)
 
 
-@njit(cache=True, parallel=True)
-def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tris, tri_normal,
-                     tri_type, tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n,
-                     force_tri, slot_f, slot_q, coef, dt, update, nchunks, nthreads, f, torque):
-    """Contacts of the particles with triangle meshes.
+@njit(cache=True)
+def _mesh_chunk(i0, i1, x, v, omega, radius, mass, ptype, cand_start, cand_tri, tris,
+                tri_normal, tri_type, tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n,
+                force_tri, slot_f, slot_q, coef, dt, update, f, torque):
+    """Contacts of particles i0..i1-1 with triangle meshes (called by
+    ``drivers.mesh_wall_forces``).
 
     ``cand_start``/``cand_tri``: per particle (CSR) the triangles within reach at the last
     build. The wall velocity at a point p of triangle t is A + W × p with (A, W) =
@@ -154,22 +142,6 @@ def mesh_wall_forces(x, v, omega, radius, mass, ptype, cand_start, cand_tri, tri
     particle and contact point (mesh forces and stresses), also when the history is not updated.
     Scratch arrays are made once per chunk of particles, not per particle.
     """
-    n = x.shape[0]
-    nthreads = max(1, min(nthreads, nchunks))
-    for t in prange(nthreads):          # chunks dealt out in turn: walls touch a few stretches
-        for ch in range(t, nchunks, nthreads):
-            _mesh_chunk((ch * n) // nchunks, ((ch + 1) * n) // nchunks, x, v, omega, radius,
-                        mass, ptype, cand_start, cand_tri, tris, tri_normal, tri_type,
-                        tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n, force_tri,
-                        slot_f, slot_q, coef, dt, update, f, torque)
-
-
-@njit(cache=True)
-def _mesh_chunk(i0, i1, x, v, omega, radius, mass, ptype, cand_start, cand_tri, tris,
-                tri_normal, tri_type, tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n,
-                force_tri, slot_f, slot_q, coef, dt, update, f, torque):
-    """Particles i0..i1-1 of ``mesh_wall_forces`` (a plain compiled function: the parallel
-    loop only hands out chunks, which keeps numba's parfor passes off this body)."""
     maxc = slot_tri.shape[1]
     hlen = slot_hist.shape[2]
     kt = np.empty(_KMAX, dtype=np.int64)
@@ -237,3 +209,4 @@ def _mesh_chunk(i0, i1, x, v, omega, radius, mass, ptype, cand_start, cand_tri, 
             _copy1(slot_tri[i], out_tri)
             _copy2(slot_hist[i], out_hist)
             _copy2(slot_n[i], out_n)
+    return i1 - i0      # an int64 result, as the driver's call expects

@@ -1,7 +1,7 @@
 """Mesh walls: ``fix ID group wall/gran model ... mesh n_meshes N meshes ID1 ... IDN``.
 
 The meshes' triangles are one contact partner set for the composed kernel
-(``mesh_wall_forces``): R* = r_i, m* = m_i, the triangle's material type, and the wall velocity
+(``_mesh_chunk``): R* = r_i, m* = m_i, the triangle's material type, and the wall velocity
 at the contact point. Which triangles a particle may touch comes from a bin grid over the
 triangles (neighbor/triangles.py), rebuilt with the particle neighbour list and whenever a mesh
 has moved more than half the skin since the last build. Contact history lives in per-atom slots
@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ..contact import precompile
+from ..contact import drivers, precompile
 from ..contact.compose import compose_model
 from ..contact.history import row_length
 from ..contact.model import ContactModel
@@ -44,6 +44,7 @@ class MeshWall(Fix):
             raise InputError(f"fix {id}: a mesh wall needs at least one mesh", token=id)
         self.coef = None
         self._kernels = None
+        self._chunk = None
         self._meshes = []
         self._built_for = None
         self._cand = None
@@ -167,7 +168,7 @@ class MeshWall(Fix):
         i8 = np.zeros(1, dtype=np.int64)
         rows = (np.zeros((0, MAX_CONTACTS), dtype=np.int64), np.zeros((0, MAX_CONTACTS, 3)))
         self._waited = False
-        return [(self._kernels, "mesh_wall_forces", (
+        return [(self._kernels, "_mesh_chunk", drivers.mesh_chunk_args(
             s.x, s.v, s.omega, s.radius, s.mass, s.type, i8, i8, tris, normals, self._tri_type,
             vel_a, vel_w, 0.0, s.field(self._field("tri")), s.field(self._field("hist")),
             s.field(self._field("normal")), rows[0], rows[1], rows[1], self.coef, sim.dt, True,
@@ -178,7 +179,7 @@ class MeshWall(Fix):
         if s.n == 0:
             return
         if not getattr(self, "_waited", True):
-            precompile.wait_for(self._kernels, "mesh_wall_forces")
+            precompile.wait_for(self._kernels, "_mesh_chunk")
             self._waited = True
         tris, normals, vel_a, vel_w = self._geometry()
         key = (sim.neighbor.builds, s.layout_version)
@@ -191,11 +192,17 @@ class MeshWall(Fix):
             self._point = np.zeros((n, MAX_CONTACTS, 3))
         threads = sim.threads_now
         nchunks = max(1, min(n, 4 * threads))
-        self._kernels.mesh_wall_forces(
-            s.x, s.v, s.omega, s.radius, s.mass, s.type, start, cand, tris, normals,
-            self._tri_type, vel_a, vel_w, reach, s.field(self._field("tri")),
-            s.field(self._field("hist")), s.field(self._field("normal")), self._force_tri,
-            self._force, self._point, self.coef, sim.dt, update, nchunks, threads, s.f, s.torque)
+        args = (s.x, s.v, s.omega, s.radius, s.mass, s.type, start, cand, tris, normals,
+                self._tri_type, vel_a, vel_w, reach, s.field(self._field("tri")),
+                s.field(self._field("hist")), s.field(self._field("normal")), self._force_tri,
+                self._force, self._point, self.coef, sim.dt, update, nchunks, threads, s.f,
+                s.torque)
+        if self._chunk is None or self._chunk[0] is not self._kernels or self._chunk[1] != key:
+            # the chunk's address goes with the argument types it was compiled for, taken
+            # again whenever the candidate and row arrays may have been made again
+            self._chunk = (self._kernels, key, drivers.chunk_address(
+                self._kernels._mesh_chunk, drivers.mesh_chunk_args(*args)))
+        drivers.mesh_wall_forces(self._chunk[2], *args)
         if self._track_stress:
             # force of the particles on each triangle (minus the force on the particle) and its
             # torque about the mesh's reference point, from this step's contacts

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contact import precompile
+from ..contact import drivers, precompile
 from ..contact.compose import compose_model
 from ..contact.history import row_length
 from ..contact.model import ContactModel, parse_model
@@ -45,6 +45,7 @@ class PrimitiveWall(Fix):
         self._kernels = None
         self._walls: list[PrimitiveWall] = [self]
         self._waited = True
+        self._chunk_for = None
 
     @property
     def history_field(self) -> str:
@@ -74,7 +75,7 @@ class PrimitiveWall(Fix):
 
     # -- one kernel call for all primitive walls of one model ---------------------------
     def wall_row(self) -> tuple[int, int, tuple[float, float, float], np.ndarray]:
-        """(shape, axis, parameters, velocity) of this wall for ``primitive_walls_forces``."""
+        """(shape, axis, parameters, velocity) of this wall for ``_primitive_chunk``."""
         raise NotImplementedError
 
     def fuse(self, walls: list["PrimitiveWall"]) -> None:
@@ -105,7 +106,8 @@ class PrimitiveWall(Fix):
         if not self._walls:
             return []
         self._waited = False
-        return [(self._kernels, "primitive_walls_forces", self.kernel_args(sim, True))]
+        return [(self._kernels, "_primitive_chunk",
+                 drivers.primitive_chunk_args(*self.kernel_args(sim, True)))]
 
     def idle_in(self, hook: str, sim) -> bool:
         return hook == "post_force" and not self._walls     # another wall computes this one
@@ -114,9 +116,17 @@ class PrimitiveWall(Fix):
         if not self._walls:
             return
         if not self._waited:
-            precompile.wait_for(self._kernels, "primitive_walls_forces")
+            precompile.wait_for(self._kernels, "_primitive_chunk")
             self._waited = True
-        self._kernels.primitive_walls_forces(*self.kernel_args(sim, update))
+        args = self.kernel_args(sim, update)
+        # the chunk's address goes with the argument types it was compiled for: the history
+        # views are made again when rows move, and their tuple grows with the fused walls
+        key = (self._kernels, self._hists_for, len(self._walls))
+        if self._chunk_for != key:
+            self._chunk = drivers.chunk_address(self._kernels._primitive_chunk,
+                                                drivers.primitive_chunk_args(*args))
+            self._chunk_for = key
+        drivers.primitive_walls_forces(self._chunk, *args)
 
 
 def fuse_primitive_walls(fixes) -> None:
