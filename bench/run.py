@@ -56,6 +56,9 @@ def run_jkrdem(data: str | None, model: str, steps: int, threads: int, env_extra
     else:
         cmd += ["--tile", *map(str, tile)] if tile else ["--data", data]
     env = dict(os.environ, NUMBA_NUM_THREADS=str(threads), **(env_extra or {}))
+    # this sandbox sets PYTHONDONTWRITEBYTECODE, which no installed package runs under: with it
+    # every start-up would compile jkrdem's modules from source again (~0.13 s)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     out = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if out.returncode != 0:
         raise RuntimeError(f"jkrdem run failed:\n{out.stderr}")
@@ -166,23 +169,26 @@ def startup(args, results):
     """Time from process start to the first step, 10k bed, jkr/general with a plane wall:
     ``cold`` with empty numba and kernel caches (everything compiled), ``new_combination`` with
     the package's kernels cached but not this model combination's (a user's first run of a new
-    model: its pair and wall kernels compiled), ``warm`` with everything cached. Three of each,
-    medians (the machine is shared)."""
+    model: its pair and wall kernels compiled), ``warm`` with everything cached. Three cold,
+    five new-combination and fifteen warm starts (the cheap ones more often: each process runs
+    "fast" or "slow" on this shared machine), medians."""
     data = str(DATA_DIR / SIZES["10k"])
     run_jkrdem(data, "jkr", 0, 1)        # the package's own kernels cached
     cold, new, warm = [], [], []
-    for _ in range(3):
-        with tempfile.TemporaryDirectory() as tmp:
-            env = {"NUMBA_CACHE_DIR": f"{tmp}/numba", "JKRDEM_CACHE_DIR": f"{tmp}/kernels"}
-            cold.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
+    for rep in range(5):
+        if rep < 3:
+            with tempfile.TemporaryDirectory() as tmp:
+                env = {"NUMBA_CACHE_DIR": f"{tmp}/numba", "JKRDEM_CACHE_DIR": f"{tmp}/kernels"}
+                cold.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
         with tempfile.TemporaryDirectory() as tmp:
             env = {"JKRDEM_CACHE_DIR": f"{tmp}/kernels"}
             new.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
-            warm.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
+            for _ in range(3):
+                warm.append(run_jkrdem(data, "jkr", 0, 1, env_extra=env)["startup_s"])
     med = statistics.median
     results["startup"] = {"cold_s": med(cold), "new_combination_s": med(new), "warm_s": med(warm),
                           "cold_all": cold, "new_combination_all": new, "warm_all": warm}
-    print(f"start-up to the first step, 10k particles (median of 3): cold {med(cold):.1f} s "
+    print(f"start-up to the first step, 10k particles (medians): cold {med(cold):.1f} s "
           f"{[round(c, 1) for c in cold]}, new model combination {med(new):.1f} s "
           f"{[round(c, 1) for c in new]}, warm {med(warm):.2f} s {[round(c, 2) for c in warm]}",
           flush=True)

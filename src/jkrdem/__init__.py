@@ -1,15 +1,33 @@
 """jkrdem — discrete element method for cohesive granular materials (JKR contact model)."""
+from importlib import import_module
+
 from .core.errors import InputError, JkrdemError, PhysicsError, SimulationError
 from .contact.model import ContactModel, parse_model
 from .integrate.fixes import Gravity, NVESphere
 from .simulation import Simulation
-from .insert import (InsertPack, InsertRateRegion, InsertStream, ParticleDistributionDiscrete,
-                     ParticleTemplateSphere)
-from .walls import CylinderWall, MeshSurface, MeshWall, MoveMesh, PlaneWall, TriangleMesh
 
 __version__ = "0.1.0"
+
+# imported on first use: a run without insertion or meshes starts without compiling their
+# modules' dispatchers (a tenth of the warm start-up)
+_LAZY = {"InsertPack": ".insert", "InsertRateRegion": ".insert", "InsertStream": ".insert",
+         "ParticleDistributionDiscrete": ".insert", "ParticleTemplateSphere": ".insert",
+         "CylinderWall": ".walls", "MeshSurface": ".walls", "MeshWall": ".walls",
+         "MoveMesh": ".walls", "PlaneWall": ".walls", "TriangleMesh": ".walls"}
 
 __all__ = ["Simulation", "ContactModel", "parse_model", "NVESphere", "Gravity", "PlaneWall", "CylinderWall",
            "TriangleMesh", "MeshSurface", "MeshWall", "MoveMesh", "ParticleTemplateSphere",
            "ParticleDistributionDiscrete", "InsertPack", "InsertStream", "InsertRateRegion",
            "JkrdemError", "InputError", "PhysicsError", "SimulationError", "__version__"]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'jkrdem' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

@@ -21,6 +21,7 @@ _wall_contact = njit(cache=True)(_contact_core.py_func)
 from jkrdem.contact.mesh_contacts import (_KMAX, _copy1, _copy2, _fill1, _fill2,  # noqa: E402
                                            _match_slots, _one_contact_per_point,
                                            _potential_contacts)
+from jkrdem.contact.wall_shapes import CYLINDER, PLANE  # noqa: E402
 
 
 @njit(cache=True, inline="always")
@@ -33,7 +34,6 @@ def _add_wall_contact(i, res, f, torque):
     torque[i, 1] += res[5]
     torque[i, 2] += res[6]
 
-PLANE, CYLINDER = 0, 1   # shapes of primitive walls (``_primitive_chunk``)
 
 
 @njit(cache=True)

@@ -132,8 +132,9 @@ class NeighborList:
         else:
             keys, rows, low_first = old
             expected = keys.shape[0]
+            # a first build has nothing to carry: its start-up need not load the kernel
             found = carry.restore(self.start, self.j, state.id, keys, rows, low_first,
-                                  self.flip, self.hist)
+                                  self.flip, self.hist) if expected else 0
         if found != expected:
             raise SimulationError(
                 f"{expected - found} contacts lost their history at a neighbour rebuild "

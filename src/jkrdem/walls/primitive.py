@@ -14,7 +14,7 @@ from ..contact.compose import compose_model
 from ..contact.history import row_length
 from ..contact.model import ContactModel, parse_model
 from ..contact.table import build_table
-from ..contact.walls_template import CYLINDER, PLANE
+from ..contact.wall_shapes import CYLINDER, PLANE
 from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 
