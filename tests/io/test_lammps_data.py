@@ -31,3 +31,54 @@ def test_bad_file_is_a_clear_error(tmp_path):
     (tmp_path / "bad.data").write_text("title\n\nnothing here\n")
     with pytest.raises(jkrdem.InputError, match="not a LAMMPS data file"):
         read_sphere_data(tmp_path / "bad.data")
+
+
+_GOOD = """LAMMPS data file
+
+2 atoms
+1 atom types
+0 1 xlo xhi
+0 1 ylo yhi
+0 1 zlo zhi
+
+Atoms # sphere
+
+1 1 0.1 2500 0.2 0.2 0.2
+2 1 0.1 2500 0.6 0.6 0.6
+"""
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("2 1 0.1 2500 0.6 0.6 0.6", "2 1 0.1 25x00 0.6 0.6 0.6", r"bad\.data:12: '25x00' is not a number"),
+    ("2 1 0.1 2500 0.6 0.6 0.6", "2 1 0.1 2500 0.6 0.6", r"bad\.data:12: row of 6 numbers, the section's rows have 7"),
+    ("2 atoms", "two atoms", r"bad\.data:3: 'two' is not a number"),
+    ("2 1 0.1 2500 0.6 0.6 0.6", "2 1 0.1 2500 nan 0.6 0.6", r"atom 2 holds a value that is not finite"),
+    ("2 1 0.1 2500 0.6 0.6 0.6", "2 3 0.1 2500 0.6 0.6 0.6", r"atom 2 has a type outside 1\.\.1"),
+    ("2 1 0.1 2500 0.6 0.6 0.6", "2 1 -0.1 2500 0.6 0.6 0.6", r"atom 2 has a diameter that is not positive"),
+    ("2 1 0.1 2500 0.6 0.6 0.6", "2 1 0.1 0 0.6 0.6 0.6", r"atom 2 has a density that is not positive"),
+    ("Atoms # sphere", "Atoms # granular", r"bad\.data:9: Atoms section style 'granular' is not supported"),
+])
+def test_malformed_rows_are_reported_at_their_line(tmp_path, old, new, message):
+    """Each mistake in a data file is one InputError naming the file and line (or the atom),
+    never numpy's ValueError, and no NaN, foreign type or non-positive size reaches a kernel."""
+    assert old in _GOOD
+    (tmp_path / "bad.data").write_text(_GOOD.replace(old, new))
+    with pytest.raises(jkrdem.InputError, match=message):
+        read_sphere_data(tmp_path / "bad.data")
+
+
+def test_sections_found_only_at_line_starts(tmp_path):
+    """A section keyword in a comment or the title is no header; a second Atoms section is
+    refused; blanks before a keyword are allowed, as LAMMPS trims its lines."""
+    text = _GOOD.replace("LAMMPS data file", "Atoms and Velocities, a title") \
+        .replace("1 atom types", "1 atom types  # Velocities follow? no").replace(
+            "Atoms # sphere", "  Atoms # sphere")
+    (tmp_path / "a.data").write_text(text)
+    d = read_sphere_data(tmp_path / "a.data")
+    assert list(d.id) == [1, 2] and d.radius[0] == pytest.approx(0.05)
+    (tmp_path / "b.data").write_text(_GOOD + "\nAtoms # sphere\n\n3 1 0.1 2500 0.1 0.1 0.1\n")
+    with pytest.raises(jkrdem.InputError, match=r"b\.data:14: a second Atoms section"):
+        read_sphere_data(tmp_path / "b.data")
+    (tmp_path / "c.data").write_bytes(b"\xff\xfe\x00binary")
+    with pytest.raises(jkrdem.InputError, match="not a text file"):
+        read_sphere_data(tmp_path / "c.data")

@@ -4,15 +4,13 @@
 from __future__ import annotations
 
 import io
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..core.errors import InputError
-
-_SECTIONS = ("Atoms", "Velocities", "Masses")
-
 
 @dataclass
 class SphereData:
@@ -29,80 +27,142 @@ class SphereData:
     omega: np.ndarray
 
 
-_NUMBER_START = frozenset("0123456789+-.")   # a row of numbers, no leading blank
+_SECTIONS = ("Atoms", "Velocities", "Masses")
 
 
-def _table(rows: list[str]) -> np.ndarray:
-    """Rows of numbers (comments already cut) as a 2-D array: one split of the whole block
-    and one conversion in C; rows of unequal length go through np.loadtxt for its message."""
-    words = " ".join(rows).split()
-    cols = len(rows[0].split()) if rows else 0
-    if not rows or len(words) != cols * len(rows):
-        return np.loadtxt(io.StringIO("\n".join(rows)), dtype=np.float64, ndmin=2)
+def _headers(text: str) -> list[tuple[str, int, int]]:
+    """(name, start, end) of each section header line in file order: the keyword first on its
+    line (blanks before it allowed, as LAMMPS trims lines), found by plain string search — a
+    regular expression tried at every line of a large file cost more than parsing it."""
+    found = []
+    title_end = text.find("\n") if "\n" in text else len(text)     # line 1 is a title
+    for name in _SECTIONS:
+        pos = text.find(name, title_end)
+        while pos >= 0:
+            line_start = text.rfind("\n", 0, pos) + 1
+            after = text[pos + len(name):pos + len(name) + 1]
+            if not text[line_start:pos].strip(" \t") and not (after.isalnum() or after == "_"):
+                end = text.find("\n", pos)
+                found.append((name, line_start, len(text) if end < 0 else end))
+            pos = text.find(name, pos + len(name))
+    return sorted(found, key=lambda h: h[1])
+
+
+def _line_no(text: str, pos: int) -> int:
+    return text.count("\n", 0, pos) + 1
+
+
+def _first_bad_row(path: Path, body: str, first_line: int, cols: int | None) -> InputError:
+    """The error for the first row of a section that is not ``cols`` numbers (file:line)."""
+    for k, raw in enumerate(body.split("\n")):
+        words = raw.split("#")[0].split()
+        if not words:
+            continue
+        if cols is None:
+            cols = len(words)
+        where = f"{path}:{first_line + k}"
+        for word in words:
+            try:
+                float(word)
+            except ValueError:
+                return InputError(f"{where}: '{word}' is not a number", token=word)
+        if len(words) != cols:
+            return InputError(f"{where}: row of {len(words)} numbers, the section's rows have "
+                              f"{cols}", token=raw.strip())
+    return InputError(f"{path}: unreadable section starting at line {first_line}",
+                      token=str(path))
+
+
+def _section(path: Path, text: str, start: int, end: int) -> np.ndarray:
+    """Rows of numbers between ``start`` and ``end`` of ``text`` as a 2-D array: one parse of
+    the whole block in numpy's C reader; a malformed row is reported at its line."""
+    body = text[start:end]
     try:
-        return np.array(words, dtype=np.float64).reshape(len(rows), cols)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")         # an empty section: reported by the caller
+            table = np.loadtxt(io.StringIO(body), dtype=np.float64, comments="#", ndmin=2)
     except ValueError:
-        return np.loadtxt(io.StringIO("\n".join(rows)), dtype=np.float64, ndmin=2)
+        raise _first_bad_row(path, body, _line_no(text, start), None) from None
+    return table
 
 
 def read_sphere_data(path: str | Path) -> SphereData:
     path = Path(path)
     try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise InputError(f"cannot read data file '{path}': {exc.strerror}", token=str(path)) from None
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) else "not a text file"
+        raise InputError(f"cannot read data file '{path}': {reason}", token=str(path)) from None
     natoms = ntypes = None
     lo, hi = np.zeros(3), np.zeros(3)
-    sections: dict[str, list[str]] = {}
-    current = None
-    for raw in lines[1:]:                  # the first line is a title
-        if current is not None and raw[:1] in _NUMBER_START and "#" not in raw:
-            sections[current].append(raw)  # the common case, a plain row of a section
+    headers = _headers(text)
+    head_end = headers[0][1] if headers else len(text)
+    for k, raw in enumerate(text[:head_end].split("\n")[1:], start=2):   # line 1: a title
+        words = raw.split("#")[0].split()
+        if not words:
             continue
-        line = raw.split("#")[0].strip()
-        head = raw.strip().split(" ")[0] if raw.strip() else ""
-        if head in _SECTIONS:
-            current = head
-            sections[current] = []
-            if head == "Atoms" and "#" in raw and raw.split("#")[1].strip() != "sphere":
-                raise InputError(f"{path}: Atoms section style '{raw.split('#')[1].strip()}' is "
-                                 "not supported; allowed: sphere", token=raw.strip())
-            continue
-        if not line:
-            continue
-        if current is not None:
-            sections[current].append(line)
-            continue
-        words = line.split()
-        if words[-1] == "atoms":
-            natoms = int(words[0])
-        elif words[-2:] == ["atom", "types"]:
-            ntypes = int(words[0])
-        elif len(words) == 4 and words[2][1:] == "lo" and words[3][1:] == "hi":
-            ax = "xyz".index(words[2][0])
-            lo[ax], hi[ax] = float(words[0]), float(words[1])
+        try:
+            if words[-1] == "atoms":
+                natoms = int(words[0])
+            elif words[-2:] == ["atom", "types"]:
+                ntypes = int(words[0])
+            elif len(words) == 4 and words[2][1:] == "lo" and words[3][1:] == "hi":
+                ax = "xyz".index(words[2][0])
+                lo[ax], hi[ax] = float(words[0]), float(words[1])
+        except ValueError:
+            raise InputError(f"{path}:{k}: '{words[0]}' is not a number", token=words[0]) from None
+    sections: dict[str, np.ndarray] = {}
+    for m, (name, start, end) in enumerate(headers):
+        line = text[start:end]
+        style = line.split("#")[1].strip() if "#" in line else "sphere"
+        if name == "Atoms" and style != "sphere":
+            raise InputError(f"{path}:{_line_no(text, start)}: Atoms section style '{style}' is "
+                             "not supported; allowed: sphere", token=line.strip())
+        if name in sections:
+            raise InputError(f"{path}:{_line_no(text, start)}: a second {name} section",
+                             token=name)
+        following = headers[m + 1][1] if m + 1 < len(headers) else len(text)
+        sections[name] = _section(path, text, end, following)
     if natoms is None or ntypes is None or "Atoms" not in sections:
         raise InputError(f"{path}: not a LAMMPS data file with atom count, atom types and an "
                          "Atoms section", token=str(path))
-    atoms = _table(sections["Atoms"])
+    atoms = sections["Atoms"]
     if atoms.shape != (natoms, 10) and atoms.shape != (natoms, 7):
         raise InputError(f"{path}: Atoms section has {atoms.shape[0]} rows of {atoms.shape[1]} "
                          f"columns; expected {natoms} rows of 7 or 10 (id type diameter density "
                          "x y z [ix iy iz])", token=str(path))
+    _check_atoms(path, atoms, ntypes)
     order = np.argsort(atoms[:, 0])
     atoms = atoms[order]
     image = atoms[:, 7:10].astype(np.int32) if atoms.shape[1] == 10 else np.zeros((natoms, 3), np.int32)
     v = np.zeros((natoms, 3))
     omega = np.zeros((natoms, 3))
     if "Velocities" in sections:
-        vel = _table(sections["Velocities"])
+        vel = sections["Velocities"]
         vel = vel[np.argsort(vel[:, 0])]
         if vel.shape != (natoms, 7) or not np.array_equal(vel[:, 0], atoms[:, 0]):
             raise InputError(f"{path}: Velocities section does not match the atoms", token=str(path))
+        if not np.isfinite(vel).all():
+            raise InputError(f"{path}: Velocities section holds a value that is not finite "
+                             "(nan or inf)", token="nan")
         v, omega = vel[:, 1:4], vel[:, 4:7]
     return SphereData(ntypes, lo, hi, atoms[:, 0].astype(np.int64), atoms[:, 1].astype(np.int32),
                       0.5 * atoms[:, 2], atoms[:, 3], atoms[:, 4:7].copy(), image, v.copy(),
                       omega.copy())
+
+
+def _check_atoms(path: Path, atoms: np.ndarray, ntypes: int) -> None:
+    """Values no particle can have, named with the atom's id (before any kernel sees them)."""
+    checks = ((~np.isfinite(atoms).all(axis=1), "holds a value that is not finite (nan or inf)"),
+              ((atoms[:, 1] < 1) | (atoms[:, 1] > ntypes) | (atoms[:, 1] != np.rint(atoms[:, 1])),
+               f"has a type outside 1..{ntypes}"),
+              (~(atoms[:, 2] > 0.0), "has a diameter that is not positive"),
+              (~(atoms[:, 3] > 0.0), "has a density that is not positive"))
+    for bad, what in checks:
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise InputError(f"{path}: atom {atoms[k, 0]:g} {what} ({int(bad.sum())} atoms)",
+                             token=f"{atoms[k, 0]:g}")
 
 
 def write_sphere_data(path: str | Path, data: SphereData, title: str = "jkrdem") -> None:
