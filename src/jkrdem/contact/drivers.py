@@ -11,9 +11,9 @@ once per chunk, not per particle.
 
 The address is that of the chunk compiled for exactly the argument types the loop passes it
 (``chunk_address``, from the same objects the loop is called with); a call with other types
-would read its arguments wrongly, so the callers take the address again whenever they make
-new argument arrays (a list build, rows moved) and ``chunk_args`` documents the tuple for each
-loop.
+would read its arguments wrongly, so the callers check the types whenever they make new
+argument arrays (a list build, rows moved; ``ChunkAddress``), and the ``*_chunk_args``
+functions give the tuple each loop passes.
 """
 from __future__ import annotations
 
@@ -57,6 +57,34 @@ def chunk_address(chunk, args) -> int:
         raise TypeError(f"{chunk.py_func.__name__} must return int64, "
                         f"returns {cres.signature.return_type}")
     return cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name)
+
+
+def _type_key(arg):
+    """What decides numba's type of an argument here (dtype, dimensions, layout, flags),
+    read in a fraction of the time ``numba.typeof`` takes (~5 µs an array)."""
+    if isinstance(arg, np.ndarray):
+        flags = arg.flags
+        return (arg.dtype.str, arg.ndim, flags.c_contiguous, flags.f_contiguous,
+                flags.writeable, flags.aligned)
+    if isinstance(arg, tuple):
+        return tuple(_type_key(a) for a in arg)
+    return type(arg)
+
+
+class ChunkAddress:
+    """A chunk function's address for the argument types of its calls, looked up again only
+    when a function or an argument's type changes (a new model, arrays made again)."""
+
+    def __init__(self) -> None:
+        self._key = None
+        self.value = 0
+
+    def get(self, chunk, args) -> int:
+        key = (chunk,) + tuple(_type_key(a) for a in args)
+        if key != self._key:
+            self.value = chunk_address(chunk, args)
+            self._key = key
+        return self.value
 
 
 def pair_chunk_args(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts, hist,

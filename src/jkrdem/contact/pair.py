@@ -6,7 +6,7 @@ import numpy as np
 
 from ..neighbor.carry import fit_history
 from .compose import compose_model
-from .drivers import chunk_address, pair_chunk_args, pair_forces
+from .drivers import ChunkAddress, pair_chunk_args, pair_forces
 from .history import BOND, row_length
 from .model import ContactModel, parse_model
 from .table import build_table, coarse_graining_issues, max_reach
@@ -18,6 +18,7 @@ class PairInteraction:
         self.coef = None
         self.kernels = None
         self._chunking = None          # (list arrays, chunks) the side buffers were sized for
+        self._address = ChunkAddress()
         self.chunks = 1
         self._r_min: float | None = None
         self._ts_create: int | None = None      # tsCreateBond (cohesion bond)
@@ -90,7 +91,7 @@ class PairInteraction:
             # a list build makes a new start array; the chunk's address goes with the
             # argument arrays it was compiled for
             self._size_chunks(s.n, nl, chunks)
-            self._chunk = chunk_address(self.kernels._pair_chunk, pair_chunk_args(
+            self._chunk = self._address.get(self.kernels._pair_chunk, pair_chunk_args(
                 *args, self._bounds, self._side_j, self._side_ft, s.f, s.torque))
             self._chunking = (nl.start, chunks, self.kernels)
         pair_forces(self._chunk, *args, self._bounds, self._side_j, self._side_ft, s.f,

@@ -45,6 +45,7 @@ class MeshWall(Fix):
         self.coef = None
         self._kernels = None
         self._chunk = None
+        self._address = drivers.ChunkAddress()
         self._meshes = []
         self._built_for = None
         self._cand = None
@@ -200,7 +201,7 @@ class MeshWall(Fix):
         if self._chunk is None or self._chunk[0] is not self._kernels or self._chunk[1] != key:
             # the chunk's address goes with the argument types it was compiled for, taken
             # again whenever the candidate and row arrays may have been made again
-            self._chunk = (self._kernels, key, drivers.chunk_address(
+            self._chunk = (self._kernels, key, self._address.get(
                 self._kernels._mesh_chunk, drivers.mesh_chunk_args(*args)))
         drivers.mesh_wall_forces(self._chunk[2], *args)
         if self._track_stress:

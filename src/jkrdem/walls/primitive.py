@@ -46,6 +46,7 @@ class PrimitiveWall(Fix):
         self._walls: list[PrimitiveWall] = [self]
         self._waited = True
         self._chunk_for = None
+        self._address = drivers.ChunkAddress()
 
     @property
     def history_field(self) -> str:
@@ -123,8 +124,8 @@ class PrimitiveWall(Fix):
         # views are made again when rows move, and their tuple grows with the fused walls
         key = (self._kernels, self._hists_for, len(self._walls))
         if self._chunk_for != key:
-            self._chunk = drivers.chunk_address(self._kernels._primitive_chunk,
-                                                drivers.primitive_chunk_args(*args))
+            self._chunk = self._address.get(self._kernels._primitive_chunk,
+                                            drivers.primitive_chunk_args(*args))
             self._chunk_for = key
         drivers.primitive_walls_forces(self._chunk, *args)
 
