@@ -450,9 +450,12 @@ class Simulation:
             fix.setup(self)
         fuse_primitive_walls(self.fixes.values())
         # a new model combination: its wall kernels compile in a second process meanwhile
-        precompile.compile_ahead([r for fix in self.fixes.values()
-                                  if hasattr(fix, "precompile_requests")
-                                  for r in fix.precompile_requests(self)])
+        requests = [r for fix in self.fixes.values() if hasattr(fix, "precompile_requests")
+                    for r in fix.precompile_requests(self)]
+        if self.pair is not None and any(getattr(c, "reads_contact_table", False)
+                                         for c in self.computes.values()):
+            requests += self.pair.precompile_requests(self)
+        precompile.compile_ahead(requests)
         self.step_plan = plan_step(self)
         # kernels every run with steps calls (the drift and kick, the end-of-run state check
         # and contact count) are loaded here, in the set-up, as LAMMPS sets up before its loop

@@ -85,6 +85,7 @@ def contact_table(sim, group: str = "all") -> dict:
 
 class PairGranLocal(Compute):
     style = "pair/gran/local"
+    reads_contact_table = True      # its kernel is compiled ahead at set-up (``precompile``)
 
     def __init__(self, id: str, group: str, keywords: list[str]):
         super().__init__(id, group)

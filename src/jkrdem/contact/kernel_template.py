@@ -245,7 +245,8 @@ def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, sh
             if rsq >= radsum * radsum and hist[k, ACTIVE] == 0.0:
                 if not BOND or hist[k, BOND_COL] == 0.0:
                     continue
-            h[:] = hist[k]
+            for col in range(h.shape[0]):    # a loop: slice assignment compiled numba's
+                h[col] = hist[k, col]        # broadcasting and its error messages (~3 s)
             res = _contact_call(dx0, dx1, dx2, rsq, radius[i], radius[j], mass[i], mass[j],
                            v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
                            omega[i, 0], omega[i, 1], omega[i, 2],

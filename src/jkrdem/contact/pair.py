@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..neighbor.carry import fit_history
+from . import precompile
 from .compose import compose_model
 from .drivers import ChunkAddress, pair_chunk_args, pair_forces
 from .history import BOND, row_length
@@ -71,12 +72,22 @@ class PairInteraction:
         and whether the pair holds an intact bond (a bonded pair may be apart)."""
         s = sim.state
         nl = sim.neighbor
+        precompile.wait_for(self.kernels, "pair_contacts")
         i, j, k, fn, ft, delta, a, touching, bond = self.kernels.pair_contacts(
             s.x, s.v, s.omega, s.radius, s.mass, s.type, nl.start, nl.j, nl.image, nl.shifts,
             nl.hist, self.coef, sim.dt)
         return {"id1": s.id[i], "id2": s.id[j], "x1": s.x[i],
                 "x2": s.x[j] - nl.shifts[nl.image[k]], "fn": fn, "ft": ft, "delta": delta,
                 "contact_radius": a, "neck": (delta < 0.0) & touching, "bond": bond != 0.0}
+
+    def precompile_requests(self, sim) -> list:
+        """The output table's kernel call (``contact_table``), for ``precompile``: asked for
+        when a compute will read the table, it compiles beside the pair kernel."""
+        s = sim.state
+        nl = sim.neighbor
+        return [(self.kernels, "pair_contacts", (s.x, s.v, s.omega, s.radius, s.mass, s.type,
+                                                 nl.start, nl.j, nl.image, nl.shifts, nl.hist,
+                                                 self.coef, sim.dt))]
 
     def compute(self, sim, update: bool) -> None:
         """Overwrite f and torque with the contact forces and torques."""
