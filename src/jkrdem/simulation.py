@@ -14,7 +14,7 @@ import numba
 import numpy as np
 
 from .contact import precompile
-from .contact.diagnostics import contact_counts
+from .contact.diagnostics import DEEP_OVERLAP, contact_counts, start_overlaps
 from .contact.model import ContactModel
 from .contact.pair import PairInteraction
 from .core.box import Box
@@ -38,6 +38,18 @@ _SERIAL_BELOW = 2000
 EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass", "density", "image")
 _MAX_GROUPS = 32
 _NO_OUTPUT = 1 << 62
+
+
+def _finite(value, what: str) -> float:
+    """``value`` as a float, refused when it is no number or not finite (NaN slips through
+    every comparison that would otherwise catch a bad value)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a number, got {value!r}", token=str(value)) from None
+    if not np.isfinite(number):
+        raise InputError(f"{what} must be a finite number, got {number!r}", token=str(value))
+    return number
 
 
 def _plain(value):
@@ -149,9 +161,24 @@ class Simulation:
             raise InputError(f"atom type must be in 1..{self.ntypes}, got {type}")
         return self.state.add(x, radius, density, type=type, v=v, omega=omega)
 
+    def _check_fits_box(self, radius: np.ndarray) -> None:
+        """A sphere wider than the box (along an axis that does not follow the particles) is a
+        unit mistake (a diameter in mm given in m), not a particle. Checked when a run starts:
+        ``create_atoms`` makes LAMMPS' diameter 1 first and ``set`` changes it after."""
+        box = self.box
+        fixed = ~box.shrink_wrapped
+        radius = radius[np.isfinite(radius)]       # the others are refused by the state
+        if radius.size and fixed.any():
+            widest = 2.0 * float(radius.max())
+            ax = int(np.flatnonzero(fixed)[np.argmin(box.length[fixed])])
+            if widest > box.length[ax]:
+                raise InputError(f"a particle of diameter {widest:g} is wider than the box "
+                                 f"({box.length[ax]:g} along {'xyz'[ax]}); check the units",
+                                 token=f"{widest:g}")
+
     def set_property(self, name: str, kind: str, values) -> None:
         """``fix property/global name kind values...``"""
-        self.materials.set(name, kind, values)
+        self.materials.set(name, kind, values, ntypes=self.ntypes or None)
 
     def set_soft_particles(self, on: bool) -> None:
         self.materials.soft_particles = bool(on)
@@ -168,8 +195,8 @@ class Simulation:
         largest radius is more than twice the smallest (``neighbor/collections.py``); ``multi``
         keeps the collections set by :meth:`set_neighbor_collections` (size-based by default).
         None keeps the style."""
-        if not skin >= 0:
-            raise InputError(f"neighbor skin must be >= 0, got {skin}")
+        if not _finite(skin, "neighbor skin") >= 0:
+            raise InputError(f"neighbor skin must be >= 0, got {skin}", token=str(skin))
         self.neighbor.skin = float(skin)
         if style is not None:
             if style not in ("bin", "multi", "nsq"):
@@ -293,9 +320,24 @@ class Simulation:
     def group_rows(self, name: str) -> np.ndarray:
         return np.flatnonzero(self.state.mask & self.group_bit(name))
 
+    @property
+    def dt(self) -> float:
+        """The time step Δt (time units of the unit system; > 0)."""
+        return self._dt
+
+    @dt.setter
+    def dt(self, value: float) -> None:
+        value = _finite(value, "time step")
+        if not value > 0.0:
+            raise InputError(f"the time step must be > 0, got {value!r}", token=str(value),
+                             command="timestep")
+        self._dt = value
+
     def set_attribute(self, rows, name: str, value: float) -> None:
         """``set ... diameter|density|x|y|z|vx|vy|vz value`` on the given particle rows."""
         s = self.state
+        if name != "type":
+            value = _finite(value, name)
         if name == "diameter":
             if value <= 0:
                 raise InputError(f"diameter must be positive, got {value}")
@@ -330,6 +372,10 @@ class Simulation:
 
     def run(self, steps: int, progress: bool | None = None) -> None:
         """Advance ``steps`` time steps; ``run(0)`` only computes forces (as LAMMPS)."""
+        if isinstance(steps, bool) or not (isinstance(steps, (int, np.integer)) or (
+                isinstance(steps, (float, np.floating)) and float(steps).is_integer())):
+            raise InputError(f"run needs a whole number of steps, got {steps!r}", token=str(steps),
+                             command="run")
         steps = int(steps)
         if steps < 0:
             raise InputError(f"run needs a number of steps >= 0, got {steps}", command="run")
@@ -475,14 +521,33 @@ class Simulation:
         self.neighbor.relative = (self.neighbor.relative_check
                                   and not self.box.shrink_wrapped.any() and not any(
             getattr(f, "needs_absolute_displacement", False) for f in self.fixes.values()))
+        self._check_fits_box(s.radius)
         self._particles_changed()
         if not self._can_resume():
-            self.neighbor.build(self.state, self.box, self.threads_now)
+            self.neighbor.build(self.state, self.box, self.threads_now, drop_lost=True)
+            self._warn_deep_overlaps()
             self._compute_forces(update=False)
         self._report_pending = s.n == 0     # reported when insertion brings the first ones
         report.report_setup(self)
+        for text in self.materials.warnings:        # soft_particles yes below the E limit
+            self.warn(text)
         for name in self.materials.unused():
             self.warn(f"material property '{name}' is defined but no model uses it")
+
+    def _warn_deep_overlaps(self) -> None:
+        """One warning when particles start far inside each other (or at one point): the run
+        would turn the overlap into a burst of kinetic energy."""
+        nl = self.neighbor
+        s = self.state
+        deep, largest, same = start_overlaps(s.x, s.radius, nl.start, nl.j, nl.image, nl.shifts)
+        if same:
+            self.warn(f"{same} pairs of particles have their centres at one point (created "
+                      "twice?); they exert no force on each other")
+        if deep:
+            self.warn(f"{deep} pairs start overlapping by more than {DEEP_OVERLAP:.0%} of the "
+                      f"smaller radius, the largest {largest:.0%}: the run starts with their "
+                      "elastic energy (insert them apart, or let them relax with a small time "
+                      "step)")
 
     def _particles_changed(self) -> None:
         """Particles were added or removed (insertion) or the run starts: the neighbour reach
@@ -549,7 +614,14 @@ class Simulation:
         if self.state.layout_version != self._layout_seen:
             self._particles_changed()
         if self.neighbor.needs_rebuild(self.state, self.moved_hint):
-            self.neighbor.build(self.state, self.box, self.threads_now)
+            try:
+                self.neighbor.build(self.state, self.box, self.threads_now)
+            except SimulationError as exc:
+                if exc.step is not None:
+                    raise
+                # the list is built for the step being computed, as _check_state names it
+                raise SimulationError(f"step {self.step + 1}: {exc.message}",
+                                      step=self.step + 1) from None
         self._compute_forces(update=True)
         finals = self._hooks("final_integrate")
         if not self.step_plan.defer_kick:

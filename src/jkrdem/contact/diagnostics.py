@@ -27,3 +27,32 @@ def contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist):
             if np.sqrt(d2) > radius[i] + radius[j]:
                 neck += 1
     return per, neck
+
+
+# an overlap this deep is no settled contact (a JKR or Hertz bed rests at well under 1 % of
+# the radius): the run starts with a burst of elastic energy
+DEEP_OVERLAP = 0.1
+
+
+@njit(cache=True)
+def start_overlaps(x, radius, nl_start, nl_j, nl_image, shifts):
+    """(pairs overlapping by more than ``DEEP_OVERLAP`` of the smaller radius, the largest
+    overlap as a fraction of the smaller radius, pairs with both centres at one point) over the
+    list: called once at a run's set-up."""
+    deep = 0
+    same = 0
+    largest = 0.0
+    for i in range(x.shape[0]):
+        for k in range(nl_start[i], nl_start[i + 1]):
+            j = nl_j[k]
+            s = nl_image[k]
+            d2 = 0.0
+            for d in range(3):
+                dd = x[i, d] - x[j, d] + shifts[s, d]
+                d2 += dd * dd
+            r = np.sqrt(d2)
+            frac = (radius[i] + radius[j] - r) / min(radius[i], radius[j])
+            deep += frac > DEEP_OVERLAP
+            largest = max(largest, frac)
+            same += r == 0.0
+    return deep, largest, same

@@ -76,7 +76,9 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
             for col in range(min(CONTACT_END, h.shape[0])):
                 h[col] = 0.0
         return zero
-    rinv = 1.0 / r
+    # two centres at one point (an input mistake, warned at set-up): no normal, no force,
+    # instead of a division by zero inside a parallel loop
+    rinv = 1.0 / max(r, 1e-300)
     n0, n1, n2 = dx0 * rinv, dx1 * rinv, dx2 * rinv
     # lever arms to the contact point (LIGGGHTS: r − δ/2, also against walls)
     li = ri - 0.5 * delta

@@ -26,6 +26,12 @@ class Box:
         self.lo = np.array(self.lo, dtype=np.float64).reshape(3)
         self.hi = np.array(self.hi, dtype=np.float64).reshape(3)
         self.boundary = tuple(parse_boundary(self.boundary))
+        # beyond ±1e100 m the positions' round-off exceeds any particle size: contacts would be
+        # missed or the cell grid overflow, so such a box is a mistake
+        if not (np.isfinite(self.lo).all() and np.isfinite(self.hi).all()) or \
+                np.abs(np.concatenate([self.lo, self.hi])).max() > 1e100:
+            raise InputError(f"box bounds {self.lo.tolist()} to {self.hi.tolist()} must be finite "
+                             "numbers within ±1e100", token="box")
         if np.any(self.hi <= self.lo):
             raise InputError(f"box upper bounds {self.hi.tolist()} must exceed lower bounds {self.lo.tolist()}")
         self.initial_lo = self.lo.copy()

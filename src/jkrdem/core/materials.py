@@ -190,6 +190,7 @@ class Materials:
     warnings: list[str] = field(default_factory=list, init=False)
     _values: dict[str, np.ndarray] = field(default_factory=dict, init=False)
     _used: set[str] = field(default_factory=set, init=False)
+    _spelling: dict[str, str] = field(default_factory=dict, init=False)
 
     def __post_init__(self) -> None:
         if isinstance(self.units, str):
@@ -199,9 +200,17 @@ class Materials:
         return (f"Materials(units={self.units.name!r}, soft_particles={self.soft_particles}, "
                 f"properties={sorted(self._values)})")
 
-    def set(self, name: str, kind: str, values: Any) -> None:
-        """Set (or overwrite, as LIGGGHTS does) one property from ``fix property/global`` values."""
+    def set(self, name: str, kind: str, values: Any, ntypes: int | None = None) -> None:
+        """Set (or overwrite, as LIGGGHTS does) one property from ``fix property/global`` values.
+        ``ntypes``: the box's atom types, when it exists: a per-type list of another length is
+        refused here, at the line that gave it, rather than at the first run. A property given
+        again under its other name (``cohesionEnergySurfaceDensity`` after
+        ``cohesionEnergyDensity``) is refused: two definitions of one thing, one silently lost."""
         canon = canonical_name(name)
+        spelled = self._spelling.get(canon)
+        if spelled is not None and spelled != name:
+            raise InputError(f"material property '{name}' is another name of '{spelled}', which "
+                             "is defined already; define it once", token=name)
         expected = PROPERTIES[canon]
         if kind != expected:
             raise InputError(f"material property '{name}' is {expected}, not '{kind}'",
@@ -219,11 +228,18 @@ class Materials:
             if kind == "scalar" and array.size != 1:
                 raise InputError(f"material property '{name}' is scalar: give exactly one value, "
                                  f"got {array.size}", token=name)
+        if ntypes and kind != "scalar" and array.shape[0] != ntypes:
+            raise InputError(f"material property '{name}' {kind} needs "
+                             f"{ntypes if kind == 'peratomtype' else f'{ntypes}x{ntypes}'} "
+                             f"values for the box's {ntypes} atom types, got "
+                             f"{array.shape[0] if kind == 'peratomtype' else array.size}",
+                             token=name)
         _check_range(canon, kind, array)
         if canon == "youngsModulus":
             # Check before storing, so a refused modulus does not linger.
             self._check_youngs(array)
         self._values[canon] = array
+        self._spelling[canon] = name
         self._used.discard(canon)
 
     def check_youngs_limit(self) -> None:

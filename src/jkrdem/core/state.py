@@ -102,8 +102,16 @@ class ParticleState:
         k = x.shape[0]
         radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), (k,))
         density = np.broadcast_to(np.asarray(density, dtype=np.float64), (k,))
-        if np.any(radius <= 0) or np.any(density <= 0):
-            raise InputError("radius and density must be positive")
+        # NaN fails every comparison: refused here, not at a kernel's first division
+        for name, values in (("radius", radius), ("density", density)):
+            bad = ~((values > 0.0) & np.isfinite(values))
+            if bad.any():
+                raise InputError(f"{name} must be a positive finite number, got "
+                                 f"{float(values[np.argmax(bad)])!r}", token=name)
+        for name, values in (("position", x), ("velocity", v), ("angular velocity", omega)):
+            if values is not None and not np.isfinite(np.asarray(values, dtype=np.float64)).all():
+                raise InputError(f"every {name} component must be finite (no nan or inf)",
+                                 token=name)
         self.reserve(self.n + k)
         s = slice(self.n, self.n + k)
         a = self._arrays

@@ -51,8 +51,25 @@ class StepPlan:
     defer_kick: bool = False                 # the kick may wait for the next drift
 
 
+def warn_double_integration(sim) -> None:
+    """LAMMPS' warning "One or more atoms are time integrated more than once": two fixes that
+    integrate the same particles move them twice per step (and apply their forces twice).
+    Velocity Verlet fixes only: ``fix move`` with NULL components hands those to the
+    integrator on purpose."""
+    movers = [f for f in sim.fixes.values() if isinstance(f, NVESphere)]
+    mask = sim.state.mask
+    for k, a in enumerate(movers):
+        for b in movers[k + 1:]:
+            both = int(np.count_nonzero(((mask & sim.group_bit(a.group)) != 0)
+                                        & ((mask & sim.group_bit(b.group)) != 0)))
+            if both:
+                sim.warn(f"fixes {a.id} and {b.id} both integrate {both} particles: they move "
+                         "twice per step (LAMMPS: atoms time integrated more than once)")
+
+
 def plan_step(sim) -> StepPlan:
     fixes = list(sim.fixes.values())
+    warn_double_integration(sim)
     nve = [f for f in fixes if isinstance(f, NVESphere)]
     if len(nve) != 1:
         return StepPlan()

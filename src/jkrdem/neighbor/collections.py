@@ -170,9 +170,11 @@ def _grid_shapes(rmax, factor, extra, length):
     rmax, factor, length = np.array(rmax), np.array(factor), np.array(length)
     size = np.maximum(factor * (2.0 * rmax + extra), 1e-300)
     while True:
-        ncell = np.maximum(1, np.floor(length[None, :] / size[:, None])).astype(np.int64)
-        cells = np.prod(ncell, axis=1)
-        if cells.sum() <= MAX_CELLS:
+        per_axis = np.maximum(1.0, np.floor(length[None, :] / size[:, None]))
+        # counted in floating point: a box of kilometres over millimetre cells overflows int64
+        if np.prod(per_axis, axis=1).sum() <= MAX_CELLS:
+            ncell = per_axis.astype(np.int64)
+            cells = np.prod(ncell, axis=1)
             break
         size = size * 1.26
     inv_size = ncell / length[None, :]

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from ..contact.history import FLIP_ON_SWAP, HIST_LEN
+from ..contact.history import ACTIVE, BOND, FLIP_ON_SWAP, HIST_LEN
 from ..core.box import Box
 from ..core.errors import InputError, SimulationError
 from ..core.state import ParticleState
@@ -89,9 +89,13 @@ class NeighborList:
         return bool(cells.displacement_check(state.x, self.x_ref, self.skin * self.skin,
                                              self.relative))
 
-    def build(self, state: ParticleState, box: Box, threads: int | None = None) -> None:
+    def build(self, state: ParticleState, box: Box, threads: int | None = None,
+              drop_lost: bool = False) -> None:
         """Wrap, sort spatially when due, rebuild the list and carry the history over.
-        ``threads``: numba's thread count now (asking numba costs ~15 µs)."""
+        ``threads``: numba's thread count now (asking numba costs ~15 µs). A contact the new
+        list lacks stops the run (a pair moved beyond the list's reach within one rebuild
+        interval), unless ``drop_lost``: at a run's set-up, where particles moved since the
+        last list (``set``, ``displace_atoms``, a script's own moves) end their contacts."""
         n = state.n
         rows_kept = self._layout_built == state.layout_version and self.n_pairs > 0
         old = (self.start, self.j, self.hist) if rows_kept else self._collect_by_saved_ids()
@@ -135,11 +139,12 @@ class NeighborList:
             # a first build has nothing to carry: its start-up need not load the kernel
             found = carry.restore(self.start, self.j, state.id, keys, rows, low_first,
                                   self.flip, self.hist) if expected else 0
-        if found != expected:
+        if found != expected and not drop_lost:
             raise SimulationError(
-                f"{expected - found} contacts lost their history at a neighbour rebuild "
-                "(a pair moved beyond the list cutoff within one rebuild interval); "
-                "the time step is probably too large or the skin too small")
+                f"{expected - found} contacts lost their history at a neighbour rebuild, "
+                f"{self._lost_contact(state, box, old, rows_kept)} (a pair moved beyond the "
+                "list cutoff within one rebuild interval); the time step is probably too large "
+                "or the skin too small")
         period = (tuple(length.tolist()), tuple(periodic.tolist()))
         if period != self._period:      # the shifts change only with the box
             self.shifts = cells.image_shifts(length, periodic)
@@ -149,6 +154,33 @@ class NeighborList:
         self._saved_ids = state.id.copy()
         self._steps_since_build = 0
         self.builds += 1
+
+    def _lost_contact(self, state: ParticleState, box: Box, old, rows_kept: bool) -> str:
+        """Names the first contact the new list lost: its particles' ids and how far apart
+        they are now (the error path only, in numpy)."""
+        ids = state.id
+        pairs_new = np.repeat(np.arange(state.n), np.diff(self.start))
+        new_keys = _id_keys(ids[pairs_new], ids[self.j])
+        if rows_kept:
+            old_start, old_j, old_hist = old
+            kept = old_hist[:, ACTIVE] != 0.0
+            if old_hist.shape[1] > BOND:
+                kept |= old_hist[:, BOND] != 0.0
+            rows = np.repeat(np.arange(old_start.shape[0] - 1), np.diff(old_start))
+            old_keys = _id_keys(ids[rows], ids[old_j])[kept]
+        else:
+            old_keys = old[0]
+        lost = old_keys[~np.isin(old_keys, new_keys)]
+        if lost.size == 0:
+            return "which one could not be told"
+        a, b = int(lost[0] >> 32), int(lost[0] & 0xFFFFFFFF)
+        ia, ib = state.index_of(np.array([a, b]))
+        d = state.x[ia] - state.x[ib]
+        periodic = box.periodic
+        d[periodic] -= box.length[periodic] * np.round(d[periodic] / box.length[periodic])
+        gap = float(np.linalg.norm(d)) - float(state.radius[ia] + state.radius[ib])
+        return (f"first the one of particles {a} and {b} (now {gap:.3g} apart at the surfaces, "
+                f"list reach {self.reach + self.skin:.3g})")
 
     def _sort(self, state: ParticleState, grids: Grids) -> None:
         """Order the particles by cell of the finest grid, so neighbours sit close in memory."""
@@ -176,3 +208,8 @@ class NeighborList:
                     f"the neighbour cutoff {cutoff:g} (largest diameter + skin + JKR reach); "
                     "enlarge the box or reduce the skin")
 
+
+def _id_keys(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The pair key of ``carry._key`` (lower id in the high word) for arrays of ids."""
+    lo, hi = np.minimum(a, b).astype(np.int64), np.maximum(a, b).astype(np.int64)
+    return (lo << 32) | hi

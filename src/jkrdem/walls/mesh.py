@@ -159,6 +159,11 @@ class TriangleMesh:
 
     # -- placement (mesh/surface keywords, applied in the order given, as LIGGGHTS) ------
     def scale(self, factor: float) -> None:
+        if not (np.isfinite(factor) and factor > 0.0):
+            # 0 collapses every triangle to a point (no normals), a negative factor turns the
+            # mesh inside out
+            raise InputError(f"mesh scale must be a positive finite number, got {factor!r}",
+                             token=str(factor))
         self.vertices *= factor
         self.update_geometry()
 

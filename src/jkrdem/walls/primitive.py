@@ -22,6 +22,13 @@ PLANES = {"xplane": 0, "yplane": 1, "zplane": 2}
 CYLINDERS = {"xcylinder": 0, "ycylinder": 1, "zcylinder": 2}
 
 
+def _finite(value, what: str) -> float:
+    number = float(value)
+    if not np.isfinite(number):
+        raise InputError(f"{what} must be a finite number, got {number!r}", token=str(value))
+    return number
+
+
 def wall_model(model: ContactModel | str, wall_id: str) -> ContactModel:
     """The wall's contact model; bonds form between particles only, so a wall refuses them."""
     model = parse_model(model) if isinstance(model, str) else model
@@ -154,8 +161,16 @@ class PlaneWall(PrimitiveWall):
             raise unknown("primitive wall", plane, PLANES)
         self.plane = plane
         self.axis = PLANES[plane]
-        self.position = float(position)
+        self.position = _finite(position, f"{plane} position")
         self.velocity = np.zeros(3)
+
+    def setup(self, sim) -> None:
+        super().setup(sim)
+        ax = self.axis
+        lo, hi = float(sim.box.lo[ax]), float(sim.box.hi[ax])
+        if not sim.box.shrink_wrapped[ax] and not lo <= self.position <= hi:
+            sim.warn(f"wall {self.id}: {self.plane} {self.position:g} lies outside the box "
+                     f"({'xyz'[ax]} from {lo:g} to {hi:g}): no particle inside the box touches it")
 
     def wall_row(self):
         return PLANE, self.axis, (self.position, 0.0, 0.0), self.velocity
@@ -171,12 +186,12 @@ class CylinderWall(PrimitiveWall):
         super().__init__(id, model, material_type, group)
         if cylinder not in CYLINDERS:
             raise unknown("primitive wall", cylinder, CYLINDERS)
-        if radius <= 0:
+        if not _finite(radius, f"{cylinder} radius") > 0:
             raise InputError(f"{cylinder} radius must be positive, got {radius}", token=str(radius))
         self.cylinder = cylinder
         self.axis = CYLINDERS[cylinder]
         self.radius = float(radius)
-        self.center = (float(c1), float(c2))
+        self.center = (_finite(c1, f"{cylinder} centre"), _finite(c2, f"{cylinder} centre"))
 
     def wall_row(self):
         return CYLINDER, self.axis, (self.radius, *self.center), np.zeros(3)

@@ -98,7 +98,9 @@ def bond(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2
     if update and r > c[B_DMAX]:
         _break(h, h[ACTIVE] != 0.0 or r < radsum)
         return zero
-    rinv = 1.0 / r
+    # two centres at one point (an input mistake, warned at set-up): no normal, no force,
+    # instead of a division by zero inside a parallel loop
+    rinv = 1.0 / max(r, 1e-300)
     n0, n1, n2 = dx0 * rinv, dx1 * rinv, dx2 * rinv
     rb = c[B_LAMBDA] * min(ri, rj)
     rb2 = rb * rb
