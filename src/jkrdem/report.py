@@ -21,11 +21,19 @@ def run_summary(sim, steps: int, seconds: float) -> None:
     sim.log(f"Loop time of {seconds:.4g} s on {numba.get_num_threads()} thread(s) for "
              f"{steps} steps with {n} particles ({n * steps / max(seconds, 1e-12):.3g} "
              "particle-steps/s)")
+    walls = sum(f.contact_count(sim) for f in sim.fixes.values()
+                if callable(getattr(f, "contact_count", None)))
     if n and sim.pair is not None:
         c = sim.contact_stats()
-        sim.log(f"Contacts: {c['contacts']} (mean coordination {c['coordination']:.3g}, "
-                 f"{c['neck_contacts']} held in the JKR neck); neighbour list builds: "
+        # the neck exists only in jkr/general; wall contacts are counted apart, as LIGGGHTS'
+        # pair and wall statistics are
+        neck = (f", {c['neck_contacts']} held in the JKR neck"
+                if sim.pair.model.normal == "jkr/general" else "")
+        sim.log(f"Contacts: {c['contacts']} between particles (mean coordination "
+                 f"{c['coordination']:.3g}{neck}), {walls} with walls; neighbour list builds: "
                  f"{sim.neighbor.builds}")
+    elif n and walls:
+        sim.log(f"Contacts: {walls} with walls")
 
 
 def run_with_progress(sim, steps: int) -> None:
@@ -112,7 +120,8 @@ def check_timestep(sim, first: bool) -> None:
         sim.warn(f"time step {sim.dt:g} is {100 * frac:.0f}% of the Rayleigh time {t_r:.4g} "
                   "(recommended: below 20%)")
     v_max = float(kernels.max_speed(sim.state.v))
-    if first and v_max > 0.0 and sim.pair is not None:
+    # the Hertz contact time says nothing about a linear spring (hooke: its time is fixed)
+    if first and v_max > 0.0 and sim.pair is not None and sim.pair.model.normal != "hooke":
         check_contact_time(sim, v_max)
 
 

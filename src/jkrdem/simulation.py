@@ -521,7 +521,8 @@ class Simulation:
         self.neighbor.relative = (self.neighbor.relative_check
                                   and not self.box.shrink_wrapped.any() and not any(
             getattr(f, "needs_absolute_displacement", False) for f in self.fixes.values()))
-        self._check_fits_box(s.radius)
+        if not self.check_mode:     # ``jkrdem check`` goes on past a failed ``set`` line
+            self._check_fits_box(s.radius)
         self._particles_changed()
         if not self._can_resume():
             self.neighbor.build(self.state, self.box, self.threads_now, drop_lost=True)

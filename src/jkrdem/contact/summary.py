@@ -28,7 +28,8 @@ def pair_lines(model: ContactModel, coef: np.ndarray, typical_radius: np.ndarray
 def wall_lines(name: str, model: ContactModel, coef: np.ndarray, typical_radius: np.ndarray,
                wall_type: int) -> list[str]:
     """The same for particle types against a wall of material type ``wall_type`` (R* = r_i)."""
-    return [_line(f"wall {name} / type {i + 1}", model, coef[i, wall_type - 1], r)
+    return [_line(f"wall {name} (material type {wall_type}) / particle type {i + 1}", model,
+                  coef[i, wall_type - 1], r)
             for i, r in enumerate(typical_radius) if r > 0]
 
 

@@ -210,7 +210,7 @@ class MeshWall(Fix):
             _scatter_loads(self._force_tri, self._force, self._point, self._tri_mesh, self._refs,
                            self._load_f, self._load_t)
 
-    def contact_count(self) -> int:
+    def contact_count(self, sim=None) -> int:
         """Particle–triangle contacts at the last force evaluation."""
         return int(np.count_nonzero(self._force_tri))
 

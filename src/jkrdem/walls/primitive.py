@@ -11,7 +11,7 @@ import numpy as np
 
 from ..contact import drivers, precompile
 from ..contact.compose import compose_model
-from ..contact.history import row_length
+from ..contact.history import ACTIVE, row_length
 from ..contact.model import ContactModel, parse_model
 from ..contact.table import build_table
 from ..contact.wall_shapes import CYLINDER, PLANE
@@ -80,6 +80,12 @@ class PrimitiveWall(Fix):
 
     def remove(self, sim) -> None:
         sim.state.remove_field(self.history_field)
+
+    def contact_count(self, sim) -> int:
+        """Particles in contact with this wall at the last force evaluation (its history)."""
+        if not sim.state.has_field(self.history_field):
+            return 0
+        return int(np.count_nonzero(sim.state.field(self.history_field)[:, ACTIVE]))
 
     # -- one kernel call for all primitive walls of one model ---------------------------
     def wall_row(self) -> tuple[int, int, tuple[float, float, float], np.ndarray]:
