@@ -1,16 +1,22 @@
 """The ``jkrdem`` command line.
 
     jkrdem run in.file [-var NAME VALUE ...] [--threads N] [--quiet] [--debug] [--log FILE|none]
+                       [--allow-write DIR ...]
     jkrdem check in.file [-var NAME VALUE ...]
     jkrdem -in in.file [...]          (LAMMPS style: the same as run)
     jkrdem --version
 
 Exit status: 0 done; 2 an error in the script or the command line (one line on stderr, no
 traceback; ``--debug`` adds it), or problems found by ``check``; 1 an internal error; 130
-interrupted. ``quit N`` in a script ends with status N.
+interrupted; 141 the screen output was a pipe that closed (``| head``). ``quit N`` in a script
+ends with status N.
+
+A script writes only inside the working folder, its own folder and the ``--allow-write``
+folders (``io/confine.py``); ``--log FILE`` is the user's own choice and is not confined.
 """
 from __future__ import annotations
 
+import os
 import re
 import sys
 import traceback
@@ -18,6 +24,7 @@ from dataclasses import dataclass, field
 
 USAGE = """\
 usage: jkrdem run IN_FILE [-var NAME VALUE ...] [--threads N] [--quiet] [--debug] [--log FILE|none]
+                  [--allow-write DIR ...]
        jkrdem check IN_FILE [-var NAME VALUE ...] [--debug]
        jkrdem -in IN_FILE [options]     (LAMMPS style, the same as 'run')
        jkrdem --version"""
@@ -37,6 +44,8 @@ options:
   --quiet                no screen output, no progress bar (-screen none too)
   --debug                show the traceback of an error
   --log FILE|none        the log file (-log too); 'none' writes none
+  --allow-write DIR      let the script write in DIR and its sub-folders too (repeatable); by
+                         default it writes only in the working folder and the script's folder
   -echo none|screen|log|both   echo the commands (default: log)
   --version              print the version"""
 
@@ -57,6 +66,7 @@ class Options:
     debug: bool = False
     log: str | None = "log.jkrdem"
     echo: str | None = None
+    allow_write: list[str] = field(default_factory=list)
 
 
 def _is_option(word: str) -> bool:
@@ -121,6 +131,12 @@ def parse_args(argv: list[str]) -> Options:
         elif a in ("--log", "-log", "-l") or a.startswith("--log="):
             opts.log = a.split("=", 1)[1] if "=" in a else value(i, "a file name or 'none'")
             i += 1 if "=" in a else 2
+        elif a == "--allow-write" or a.startswith("--allow-write="):
+            folder = a.split("=", 1)[1] if "=" in a else value(i, "a folder")
+            if not os.path.isdir(folder):
+                raise UsageError(f"--allow-write: '{folder}' is not a folder")
+            opts.allow_write.append(folder)
+            i += 1 if "=" in a else 2
         elif a in ("-echo", "-e"):
             style = value(i, "none, screen, log or both")
             if style not in ("none", "screen", "log", "both"):
@@ -171,10 +187,30 @@ def _close(sim) -> None:
         stream.close()
 
 
+def _policy(opts: Options):
+    """Where the script may write: the working folder, the script's folder, --allow-write."""
+    from .io.confine import WritePolicy
+    here = os.path.dirname(os.path.abspath(opts.script))
+    return WritePolicy([os.getcwd(), here, *opts.allow_write])
+
+
+def _open_log(opts: Options, sim):
+    from .core.errors import InputError
+    from .io.logfile import LogFile
+    if os.path.realpath(opts.log) == os.path.realpath(opts.script):
+        raise InputError(f"the log file '{opts.log}' is the input script; give another --log")
+    sim.write_policy.sweep(os.path.dirname(os.path.abspath(opts.log)))
+    try:
+        return LogFile(opts.log, step=lambda: sim.step)
+    except OSError as exc:
+        raise InputError(f"cannot open the log file '{opts.log}': {exc.strerror}") from None
+
+
 def _run(opts: Options, session: _Session) -> int:
     from . import Simulation
     from .script import ScriptRunner
     sim = session.sim = Simulation(quiet=opts.quiet)
+    sim.write_policy = _policy(opts)
     if opts.threads is not None:
         sim.threads = opts.threads
     runner = ScriptRunner(sim, opts.variables)
@@ -182,11 +218,7 @@ def _run(opts: Options, session: _Session) -> int:
         runner.echo_screen = opts.echo in ("screen", "both")
         runner.echo_log = opts.echo in ("log", "both")
     if opts.log not in (None, "none"):
-        try:
-            sim.log_stream = open(opts.log, "w", encoding="utf-8")
-        except OSError as exc:
-            from .core.errors import InputError
-            raise InputError(f"cannot open the log file '{opts.log}': {exc.strerror}") from None
+        sim.log_stream = _open_log(opts, sim)
     try:
         runner.run_file(opts.script)
     finally:
@@ -199,6 +231,7 @@ def _check(opts: Options, session: _Session) -> int:
     from .core.errors import JkrdemError
     from .script import ScriptRunner
     sim = session.sim = Simulation(quiet=True)
+    sim.write_policy = _policy(opts)
     if opts.threads is not None:
         sim.threads = opts.threads
     runner = ScriptRunner(sim, opts.variables, check=True)
@@ -218,6 +251,22 @@ def _check(opts: Options, session: _Session) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    try:
+        status = _main(argv)
+        sys.stdout.flush()        # a closed pipe shows here, not in the interpreter's exit
+        return status
+    except BrokenPipeError:
+        # `jkrdem --help | head -1`: the reader has what it wanted; stop as SIGPIPE would,
+        # and keep the interpreter from flushing into the closed pipe again at exit
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError):     # stdout replaced by something without a descriptor
+            pass
+        return 141
+
+
+def _main(argv: list[str] | None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
         opts = parse_args(argv)
@@ -241,6 +290,8 @@ def main(argv: list[str] | None = None) -> int:
                 traceback.print_exc()
             print(_one_line(err), file=sys.stderr)
             return 2
+    except BrokenPipeError:
+        raise
     except KeyboardInterrupt:
         sim = session.sim
         where = f" at step {sim.step}" if sim is not None else ""

@@ -40,6 +40,7 @@ from ..compute.attributes import ATTRIBUTES, INTEGER_ATTRIBUTES, atom_values, ro
 from ..compute.base import check_local, check_peratom, column, get_compute, parse_reference
 from ..core.errors import InputError, unknown
 from .atomic import AtomicAppender, atomic_write
+from .confine import write_error
 from .outputs import Dump, FormatSettings, SortedById, _yes_no
 
 DEFAULT_FLOAT = "%r"        # Python repr: the shortest text that reads back as the same double
@@ -211,13 +212,16 @@ class TextDump(FormatSettings, Dump):
     def snapshot_text(self, sim) -> str:
         raise NotImplementedError
 
-    def publish(self) -> None:
+    def publish(self, step: int | None = None) -> None:
         """Make the snapshots written so far visible under the file name (single-file dumps)."""
         if self._appender is not None:
-            self._appender.publish()
+            try:
+                self._appender.publish()
+            except OSError as exc:
+                raise write_error(f"dump {self.id}", self.filename, step, exc) from None
 
     def end_run(self, sim) -> None:
-        self.publish()
+        self.publish(sim.step)
 
     def close(self) -> None:
         self.publish()

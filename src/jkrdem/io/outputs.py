@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 
 from ..core.errors import InputError, unknown
+from .confine import policy_of, write_error
 
 # `every` of an output that only writes at the start and end of a run (thermo 0): the step loop
 # computes step % every, so this must be a positive integer that no step reaches
@@ -111,8 +112,15 @@ class Dump(Output):
         raise unknown("dump_modify keyword", key, self.MODIFY_KEYS)
 
     # -- run loop ------------------------------------------------------------------------
+    def output_paths(self, step: int) -> list[str]:
+        """Every file a snapshot at ``step`` writes."""
+        return [self.path_for(step)]
+
     def check(self, sim) -> None:
         sim.group_bit(self.group)
+        policy = policy_of(sim)
+        for path in self.output_paths(sim.step):
+            policy.check(path, f"dump {self.id} file")
 
     def start_run(self, sim) -> None:
         self.check(sim)
@@ -124,7 +132,16 @@ class Dump(Output):
     def write(self, sim) -> None:
         if sim.check_mode:
             return
-        self.snapshot(sim)
+        policy = policy_of(sim)
+        paths = self.output_paths(sim.step)
+        for path in paths:
+            policy.prepare(path, f"dump {self.id} file")
+        try:
+            self.snapshot(sim)
+        except BrokenPipeError:     # the screen (a closed pipe), not the file: the CLI's affair
+            raise
+        except OSError as exc:
+            raise write_error(f"dump {self.id}", paths[0], sim.step, exc) from None
         self.last_step = sim.step
 
     def snapshot(self, sim) -> None:

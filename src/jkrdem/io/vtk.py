@@ -223,9 +223,13 @@ class VTKDump(Dump):
         else:
             super()._modify(key, value)
 
+    def output_paths(self, step: int) -> list[str]:
+        paths = super().output_paths(step)
+        return paths + [os.fspath(self.series.path)] if self.write_series else paths
+
     def check(self, sim) -> None:
-        super().check(sim)
         self._unique_series(sim)
+        super().check(sim)
 
     def _unique_series(self, sim) -> None:
         """Two VTK dumps whose names give the same .pvd (post/d_*.vtu and post/d_*.vtp): the

@@ -21,10 +21,16 @@ import sys
 from dataclasses import dataclass, field
 
 from ..core.errors import InputError, JkrdemError, SourceLocation, unknown
+from ..io.atomic import append_bytes, atomic_write
+from ..io.confine import policy_of, write_error
+from ..io.logfile import LogFile
 from .lexer import LogicalLine, first_word, logical_lines, split_words, strip_comment
 from .variables import Variables
 
 _MAX_NESTING = 16
+# commands that write a file: the index of the file name among the words, what it is
+_TARGET_WORD = {"write_restart": (1, "restart file"), "dump": (5, "dump file"),
+                "write_dump": (3, "dump file")}
 _CHECK_LOOP_LIMIT = 1000     # check mode: times one jump is followed before it is ignored
 ECHO_STYLES = ("none", "screen", "log", "both")
 
@@ -80,7 +86,14 @@ class ScriptRunner:
     # -- entry points ---------------------------------------------------------------------
     def run_file(self, path: str | os.PathLike) -> None:
         path = str(path)
-        self._run(path, _read(path))
+        self._run(path, self._read(path))
+
+    def _read(self, path: str, what: str = "input script") -> str:
+        """Read a script file, and keep every writer off it from now on."""
+        text = _read(path, what)
+        policy_of(self.sim).protect(path, "the running script" if what == "input script"
+                                    else f"a file the script reads ({what})")
+        return text
 
     def run_text(self, text: str, filename: str = "<string>") -> None:
         self._run(filename, text)
@@ -110,10 +123,10 @@ class ScriptRunner:
         """Run one logical line (as read from a script or given to ``if``)."""
         if not text.strip():
             return
-        self._echo(text)
         name = first_word(text)
         words: list[str] = []
         try:
+            self._echo(text)         # a full disk under the log stops at this line
             text = strip_comment(text)
             text = self.variables.substitute(text)
             words = split_words(text)
@@ -124,6 +137,7 @@ class ScriptRunner:
             if handler is not None:
                 handler(self, words[1:], location)
             elif name in self.commands_table():
+                self._check_target(words)
                 self.commands.execute(text, location)
             else:
                 err = unknown("command", name, set(self.commands_table()) | set(SCRIPT_COMMANDS))
@@ -138,6 +152,14 @@ class ScriptRunner:
             for note in self.variables.notes:
                 self.sim.log(note)
             self.variables.notes.clear()
+
+    def _check_target(self, words: list[str]) -> None:
+        """A file command refused at its own line (the dumps are checked again at every
+        snapshot; the restart writer, io/restart.py, knows no policy: only this check)."""
+        where = _TARGET_WORD.get(words[0])
+        if where is not None and len(words) > where[0]:
+            policy = policy_of(self.sim)
+            (policy.check if self.check else policy.prepare)(words[where[0]], where[1])
 
     @staticmethod
     def commands_table():
@@ -203,7 +225,7 @@ class ScriptRunner:
         if len(self._frames) >= _MAX_NESTING:
             raise InputError(f"include nested more than {_MAX_NESTING} levels deep", token=path)
         found = self.resolve_path(path)
-        lines = logical_lines(_read(found, "the included file"))
+        lines = logical_lines(self._read(found, "the included file"))
         self._frames.append(_Frame(found, lines))
         self._drive(len(self._frames) - 1)
 
@@ -215,7 +237,7 @@ class ScriptRunner:
             name, lines = frame.name, frame.lines
         else:
             name = self.resolve_path(target)
-            lines = logical_lines(_read(name, "the file to jump to"))
+            lines = logical_lines(self._read(name, "the file to jump to"))
         pos = 0
         if label is not None:
             pos = _find_label(lines, label)
@@ -313,13 +335,20 @@ def _cmd_print(runner: ScriptRunner, args, location):
         i += 2
     if screen:
         runner.sim.log(text)
-    if path is not None and not runner.check:
+    if path is not None:
+        policy = policy_of(runner.sim)
+        if runner.check:
+            policy.check(path, "print file")
+            return
+        policy.prepare(path, "print file")
+        data = (text + "\n").encode("utf-8")
         try:
-            with open(path, mode, encoding="utf-8") as f:
-                f.write(text + "\n")
+            if mode == "a":
+                append_bytes(path, data)
+            else:
+                atomic_write(path, data)
         except OSError as exc:
-            raise InputError(f"cannot write the print file '{path}': {exc.strerror}",
-                             token=path) from None
+            raise write_error(None, path, runner.sim.step, exc) from None
 
 
 def _cmd_if(runner: ScriptRunner, args, location):
@@ -372,14 +401,17 @@ def _cmd_log(runner: ScriptRunner, args, location):
     append = len(args) == 2
     if append and args[1] != "append":
         raise unknown("log keyword", args[1], ("append",))
+    sim = runner.sim
+    if args[0] != "none":
+        policy_of(sim).check(args[0], "log file")
     if runner.check:
         return
-    sim = runner.sim
     old = sim.log_stream
     new = None
     if args[0] != "none":
+        policy_of(sim).prepare(args[0], "log file")
         try:
-            new = open(args[0], "a" if append else "w", encoding="utf-8")
+            new = LogFile(args[0], append=append, step=lambda: sim.step)
         except OSError as exc:
             raise InputError(f"cannot open the log file '{args[0]}': {exc.strerror}",
                              token=args[0]) from None
