@@ -110,6 +110,7 @@ class Simulation:
         self.kick_pending = False    # the last step's kick waits for the next drift (plan.py)
         self._run_end = 0            # the step the current run ends on (its last kick is made)
         self.threads_now = 1         # numba threads of the running step (read once per change)
+        self.write_policy = None     # where outputs may go (io/confine.py; the CLI confines)
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:

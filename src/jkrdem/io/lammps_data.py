@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from ..core.errors import InputError
+from .atomic import atomic_path
 
 @dataclass
 class SphereData:
@@ -175,14 +176,12 @@ def write_sphere_data(path: str | Path, data: SphereData, title: str = "jkrdem")
     atoms = np.column_stack([data.id, data.type, 2.0 * data.radius, data.density, data.x,
                              data.image])
     vel = np.column_stack([data.id, data.v, data.omega])
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w") as fh:
+    with atomic_path(path) as tmp, open(tmp, "w") as fh:
         fh.write("\n".join(head) + "\n\nAtoms # sphere\n\n")
         np.savetxt(fh, atoms, fmt=["%d", "%d", "%.17g", "%.17g", "%.17g", "%.17g", "%.17g",
                                    "%d", "%d", "%d"])
         fh.write("\nVelocities\n\n")
         np.savetxt(fh, vel, fmt=["%d"] + ["%.17g"] * 6)
-    tmp.replace(path)
 
 
 def tile(data: SphereData, nx: int, ny: int) -> SphereData:
