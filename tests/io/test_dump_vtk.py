@@ -110,6 +110,13 @@ def test_vtu_and_legacy_vtk_read_back_with_meshio(tmp_path, suffix):
         assert mesh.points.shape == (5, 3)
         assert sum(len(c.data) for c in mesh.cells) == 5 and mesh.cells[0].type == "vertex"
         check_arrays(mesh.point_data, mesh.points, w)
+    if suffix == ".vtk":
+        # ParaView's .pvd reader opens XML files only: a legacy series gets none, said once
+        assert not (tmp_path / "post/p.pvd").exists()
+        assert sum("no .pvd for legacy .vtk files" in m for m in sim.messages) == 1
+        with pytest.raises(jkrdem.InputError, match="no .pvd for legacy .vtk files"):
+            sim.command("dump_modify v pvd yes")
+        return
     series = read_pvd(tmp_path / "post/p.pvd")
     assert series == [(t, f"p_{s}{suffix}") for s, (t, _) in sorted(want.items())]
 

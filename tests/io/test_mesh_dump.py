@@ -165,7 +165,8 @@ def test_vtk_dump_cell_data_read_back_with_meshio(tmp_path, suffix):
     if suffix == ".vtk":
         head = (tmp_path / "w_0.vtk").read_text().splitlines()[:4]
         assert head[2:] == ["ASCII", "DATASET UNSTRUCTURED_GRID"]
-    assert (tmp_path / "w.pvd").exists()
+    # a .pvd lists XML files only (ParaView's reader opens no legacy ones)
+    assert (tmp_path / "w.pvd").exists() == (suffix != ".vtk")
 
 
 def read_vtp(path):

@@ -18,7 +18,7 @@ triangles whose centroid lies in region R.
 mesh/vtk writes the triangles by suffix: legacy ASCII ``.vtk`` (written here, an
 UNSTRUCTURED_GRID of triangles as LIGGGHTS writes it), XML PolyData ``.vtp`` (binary, written
 here) or XML ``.vtu`` (meshio), with a ``.pvd`` series as the particle
-VTK dumps. With ``output face`` (the default) each triangle has its own three points and the
+VTK dumps (XML formats only: ParaView's .pvd reader opens no legacy files). With ``output face`` (the default) each triangle has its own three points and the
 keywords give CELL_DATA; with ``output interpolate`` shared corners are merged and each point
 gets the mean of the triangles around it, as LIGGGHTS. The keywords and the arrays they give
 (LIGGGHTS' names): ``stress`` → pressure, shearstress; ``stresscomponents`` → stress (force /
@@ -144,7 +144,7 @@ class MeshVTKDump(MeshDump, VTKDump):
         self.mesh_ids = list(mesh_ids)
         self.format = _suffix(self.filename)
         self.series = Series(series_path(self.filename, id))
-        self.write_series = self.multifile
+        self.write_series = self.multifile and self.format != ".vtk"
         for kw in keywords:
             if kw not in VTK_KEYWORDS:
                 raise unknown("dump mesh/vtk keyword", kw, VTK_KEYWORDS)

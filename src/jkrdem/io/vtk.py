@@ -56,6 +56,11 @@ _VTK_TYPES = {np.dtype(np.float64): "Float64", np.dtype(np.float32): "Float32",
 
 
 # -- .pvd ---------------------------------------------------------------------------------
+# ParaView's .pvd reader hands each entry to an XML reader: a collection of legacy files opens
+# as nothing, so legacy .vtk series get no .pvd
+LEGACY_NO_PVD = ("no .pvd for legacy .vtk files (ParaView's .pvd reader opens XML files only: "
+                 "use .vtu or .vtp for a series with times)")
+
 def series_path(filename: str, dump_id: str) -> Path:
     """``post/dump_*.vtu`` → ``post/dump.pvd`` (the dump ID if nothing is left of the name)."""
     path = Path(filename)
@@ -215,21 +220,30 @@ class VTKDump(Dump):
                              f"the file name (e.g. post/{id}_*{self.format}), it becomes the "
                              "step number", token=self.filename)
         self.series = Series(series_path(self.filename, id))
-        self.write_series = True
+        self.write_series = self.format != ".vtk"
 
     def _modify(self, key, value):
         if key == "pvd":
-            self.write_series = _yes_no(value, "dump_modify pvd")
+            on = _yes_no(value, "dump_modify pvd")
+            if on and self.format == ".vtk":
+                raise InputError(LEGACY_NO_PVD.format(id=self.id), token=value)
+            self.write_series = on
         else:
             super()._modify(key, value)
+
+    def check(self, sim) -> None:
+        if self.format == ".vtk" and self.multifile:
+            sim.warn(f"dump {self.id}: {LEGACY_NO_PVD.format(id=self.id)}; ParaView opens "
+                     f"{self.filename} as a file series (without times)")
+        self._check_series(sim)
+        super().check(sim)
 
     def output_paths(self, step: int) -> list[str]:
         paths = super().output_paths(step)
         return paths + [os.fspath(self.series.path)] if self.write_series else paths
 
-    def check(self, sim) -> None:
+    def _check_series(self, sim) -> None:
         self._unique_series(sim)
-        super().check(sim)
 
     def _unique_series(self, sim) -> None:
         """Two VTK dumps whose names give the same .pvd (post/d_*.vtu and post/d_*.vtp): the
