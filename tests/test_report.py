@@ -47,3 +47,34 @@ def test_wall_line_names_the_wall_material():
     sim = _resting_sphere("model hertz tangential history")
     assert any(m.strip().startswith("wall floor (material type 1) / particle type 1 (hertz)")
                for m in sim.messages)
+
+
+def test_batch_log_gets_progress_lines_with_rate_and_time_left(monkeypatch):
+    """Without a terminal (stdout redirected) a run that lasts longer than
+    ``PROGRESS_AFTER_S`` logs a line per tenth; quiet runs and short ones log none."""
+    from jkrdem import report
+    monkeypatch.setattr(report, "PROGRESS_AFTER_S", 0.0)
+    sim = make_sim("model hertz tangential history")
+    sim.quiet = False
+    sim.add_particles([[0.0, 0.0, 0.0]], radius=1e-3, density=2500.0)
+    sim.add_fix(jkrdem.NVESphere("nve"))
+    sim.dt = 1e-7
+    sim.run(100)
+    lines = [m for m in sim.messages if m.startswith("progress:")]
+    assert len(lines) == 9
+    assert lines[0].startswith("progress: step 10 (10% of this run of 100), ")
+    assert "steps/s" in lines[0] and lines[0].endswith(" s left")
+    assert sim.step == 100
+    monkeypatch.setattr(report, "PROGRESS_AFTER_S", 1e9)
+    sim.run(100)
+    assert len([m for m in sim.messages if m.startswith("progress:")]) == 9
+    sim.quiet = True
+    monkeypatch.setattr(report, "PROGRESS_AFTER_S", 0.0)
+    sim.run(100)
+    assert len([m for m in sim.messages if m.startswith("progress:")]) == 9
+
+
+def test_duration_text():
+    from jkrdem.report import _duration
+    assert _duration(42.4) == "42 s" and _duration(125) == "2 min 05 s"
+    assert _duration(7322) == "2 h 02 min"

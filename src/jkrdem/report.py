@@ -58,6 +58,36 @@ def run_with_progress(sim, steps: int) -> None:
                 last = now
 
 
+PROGRESS_AFTER_S = 2.0     # a run shorter than this says nothing in a batch log
+
+
+def run_with_progress_lines(sim, steps: int) -> None:
+    """Progress without a terminal (a batch job's log): the run in tenths, and after each
+    tenth, once the run has lasted ``PROGRESS_AFTER_S``, one line with steps/s and the time
+    left. The step loop itself is the plain one (no per-step work added)."""
+    start = time.perf_counter()
+    done = 0
+    for tenth in range(1, 11):
+        target = steps * tenth // 10
+        for _ in range(target - done):
+            sim._advance()
+        done = target
+        elapsed = time.perf_counter() - start
+        if done < steps and elapsed >= PROGRESS_AFTER_S:
+            rate = done / elapsed
+            sim.log(f"progress: step {sim.step} ({100 * done // steps}% of this run of "
+                    f"{steps}), {rate:.4g} steps/s, {_duration((steps - done) / rate)} left")
+
+
+def _duration(seconds: float) -> str:
+    seconds = int(round(seconds))
+    if seconds < 60:
+        return f"{seconds} s"
+    if seconds < 3600:
+        return f"{seconds // 60} min {seconds % 60:02d} s"
+    return f"{seconds // 3600} h {seconds % 3600 // 60:02d} min"
+
+
 def likely_cause(sim) -> str:
     frac = sim.dt / rayleigh_time(sim) if sim.state.n else float("nan")
     return (f"the time step {sim.dt:g} is too large ({100 * frac:.3g}% of the Rayleigh "

@@ -405,6 +405,8 @@ class Simulation:
                 show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
                 if show:
                     report.run_with_progress(self, steps)
+                elif progress is None and not self.quiet:
+                    report.run_with_progress_lines(self, steps)    # a batch job's log
                 else:
                     for _ in range(steps):
                         self._advance()
