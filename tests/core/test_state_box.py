@@ -49,7 +49,12 @@ def test_boundary_styles():
     assert b.fixed.tolist() == [False, True, False]
     # 'm' follows the particles but never shrinks below the initial bounds
     b.shrink_wrap(np.array([[0.5, 1.0, 5.0]]), np.array([0.1]))
-    assert b.hi[2] == pytest.approx(5.1) and b.lo[2] == 0.0
+    # around the centre, as LAMMPS: not the sphere (5.1), padded by 1e-4 of the initial length
+    assert b.hi[2] == pytest.approx(5.0 + 3e-4) and b.lo[2] == 0.0
+    s = Box((0, 0, 0), (1, 1, 2), ("s", "s", "s"))
+    s.shrink_wrap(np.array([[0.5, 0.2, 1.0], [0.5, 0.4, 1.0]]), np.array([0.1, 0.1]))
+    assert s.lo.tolist() == pytest.approx([0.5 - 1e-4, 0.2 - 1e-4, 1.0 - 2e-4])
+    assert s.hi.tolist() == pytest.approx([0.5 + 1e-4, 0.4 + 1e-4, 1.0 + 2e-4])
     with pytest.raises(jkrdem.InputError) as ei:
         Box((0, 0, 0), (1, 1, 1), ("p", "q", "f"))
     assert "q" in str(ei.value)

@@ -57,14 +57,18 @@ class Box:
         return float(np.prod(self.length))
 
     def shrink_wrap(self, x: np.ndarray, radius: np.ndarray) -> None:
-        """Make shrink-wrapped axes enclose every particle (``m`` never below the initial bounds)."""
+        """Make shrink-wrapped axes enclose every particle centre, as LAMMPS and LIGGGHTS wrap
+        the atom coordinates (not the spheres), padded by 1e-4 of the initial length as LAMMPS
+        pads them (one particle or a flat layer still spans a box); ``m`` never below the
+        initial bounds. ``radius`` is unused: the faces are no walls."""
         if x.shape[0] == 0:
             return
         for ax, style in enumerate(self.boundary):
             if style not in ("s", "m"):
                 continue
-            lo = float(np.min(x[:, ax] - radius))
-            hi = float(np.max(x[:, ax] + radius))
+            pad = 1e-4 * float(self.initial_hi[ax] - self.initial_lo[ax])
+            lo = float(np.min(x[:, ax])) - pad
+            hi = float(np.max(x[:, ax])) + pad
             if style == "m":
                 lo = min(lo, self.initial_lo[ax])
                 hi = max(hi, self.initial_hi[ax])
