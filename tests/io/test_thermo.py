@@ -157,3 +157,14 @@ def test_thermo_style_keeps_interval_and_resets_modify():
     sim.command("thermo_style custom step ke")
     th = sim.outputs[THERMO_ID]
     assert isinstance(th, Thermo) and th.every == 7 and th.norm is False
+
+
+def test_huge_format_width_is_refused_before_it_is_made():
+    """A 50-million-character width wrote 100 MB per thermo line (issue 11)."""
+    from jkrdem.io.outputs import MAX_FORMAT_WIDTH, c_format
+    with pytest.raises(jkrdem.InputError, match=f"width or precision 50000000 exceeds "
+                                                f"{MAX_FORMAT_WIDTH}"):
+        c_format("%50000000d", "thermo int format")
+    with pytest.raises(jkrdem.InputError, match="exceeds"):
+        c_format("%.9999g", "thermo float format")
+    assert c_format("%20.15g", "thermo float format") == "%20.15g"

@@ -8,6 +8,7 @@ first step known), ``write(sim)`` after every step with ``sim.step % every == 0`
 from __future__ import annotations
 
 import os
+import re
 
 from ..core.errors import InputError, unknown
 from .confine import policy_of, write_error
@@ -165,8 +166,19 @@ class SortedById:
             super()._modify(key, value)
 
 
+MAX_FORMAT_WIDTH = 200      # characters per value: wider only fills the disk (100 MB a line)
+_WIDTHS = re.compile(r"%[-+ #0]*(\d*)(?:\.(\d*))?")
+
+
 def c_format(fmt: str, what: str, example: str = "%20.15g") -> str:
-    """A user's C-style format for one value, checked by using it once."""
+    """A user's C-style format for one value, checked by using it once (after its width and
+    precision, so that a format of a million characters is refused before it is made)."""
+    for width, precision in _WIDTHS.findall(fmt):
+        for number in (width, precision):
+            if number and int(number) > MAX_FORMAT_WIDTH:
+                raise InputError(f"{what} '{fmt[:40]}{'...' if len(fmt) > 40 else ''}': width "
+                                 f"or precision {int(number)} exceeds {MAX_FORMAT_WIDTH}",
+                                 token=fmt[:40])
     try:
         fmt % (1,)
     except (TypeError, ValueError):
