@@ -162,6 +162,19 @@ class Simulation:
             raise InputError(f"atom type must be in 1..{self.ntypes}, got {type}")
         return self.state.add(x, radius, density, type=type, v=v, omega=omega)
 
+    def _check_image_range(self) -> None:
+        """Positions so far out along a periodic axis that their image count would overflow
+        (the int32 of LAMMPS' image flags) cannot be wrapped back: refused, naming one."""
+        box = self.box
+        s = self.state
+        for ax in np.flatnonzero(box.periodic):
+            images = np.abs(s.x[:, ax] - box.lo[ax]) / box.length[ax] if s.n else np.zeros(0)
+            if images.size and not images.max() < 1e9:
+                k = int(np.argmax(images))
+                raise InputError(f"particle {int(s.id[k])} at {'xyz'[ax]} = {s.x[k, ax]:g} lies "
+                                 f"{images[k]:.3g} periodic box lengths away: it cannot be "
+                                 "wrapped into the box", token=f"{s.x[k, ax]:g}")
+
     def _check_fits_box(self, radius: np.ndarray) -> None:
         """A sphere wider than the box (along an axis that does not follow the particles) is a
         unit mistake (a diameter in mm given in m), not a particle. Checked when a run starts:
@@ -526,6 +539,7 @@ class Simulation:
             getattr(f, "needs_absolute_displacement", False) for f in self.fixes.values()))
         if not self.check_mode:     # ``jkrdem check`` goes on past a failed ``set`` line
             self._check_fits_box(s.radius)
+            self._check_image_range()
         self._particles_changed()
         if not self._can_resume():
             self.neighbor.build(self.state, self.box, self.threads_now, drop_lost=True)

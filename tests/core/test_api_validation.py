@@ -223,3 +223,11 @@ def test_a_particle_wider_than_the_box_is_refused_at_the_run():
         sim.run(0)
     sim.set_attribute(np.array([0]), "diameter", 2e-3)
     sim.run(0)
+
+
+def test_position_beyond_the_image_range_is_refused():
+    sim = make_sim("model hertz tangential history", boundary=("p", "p", "f"))
+    sim.add_particles([[1e12, 0.0, 0.0]], radius=1e-3, density=2500.0)
+    with pytest.raises(jkrdem.InputError, match="particle 1 at x = 1e\\+12 lies 1e\\+13 periodic "
+                                                "box lengths away"):
+        sim.run(0)
