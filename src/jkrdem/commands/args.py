@@ -2,12 +2,15 @@
 from __future__ import annotations
 
 import math
+import os
 
 from ..core.errors import InputError, unknown
+from ..script.lexer import refuse_nul
 
 
 def split_line(line: str) -> list[str]:
     """Words of one command line: ``#`` starts a comment outside quotes; quotes group words."""
+    refuse_nul(line)
     words: list[str] = []
     cur: list[str] = []
     quote = None
@@ -47,11 +50,40 @@ def number(tok: str, what: str) -> float:
     return value
 
 
+INT64_MAX = 2 ** 63 - 1      # counts, steps, seeds and ids end up in int64 arrays
+
+
 def integer(tok: str, what: str) -> int:
     try:
-        return int(tok)
+        value = int(tok)
     except ValueError:
         raise InputError(f"bad integer '{tok}': expected {what}", token=tok) from None
+    if abs(value) > INT64_MAX:
+        raise InputError(f"integer '{tok}' is out of range: expected {what} of at most "
+                         f"{INT64_MAX} in size", token=tok)
+    return value
+
+
+# what one particle costs, roughly: its state arrays, neighbour list entries and contact
+# history (a measured 3000-sphere bed uses ~0.6 KiB each; doubled for the peaks of a rebuild)
+BYTES_PER_PARTICLE = 1200
+
+
+def memory_bytes() -> int:
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):
+        return 16 * 2 ** 30
+
+
+def check_particle_count(n: float, what: str, token: str) -> None:
+    """Refuse, before anything is allocated, a command that would make more particles than
+    the machine's memory holds (a lattice of 1e-6 spacing in a 1 cm box: 1e12 particles)."""
+    mem = memory_bytes()
+    if not n * BYTES_PER_PARTICLE <= mem:
+        need = n * BYTES_PER_PARTICLE / 2 ** 30
+        raise InputError(f"{what} makes about {n:.3g} particles, which need about {need:.3g} "
+                         f"GiB of memory; this machine has {mem / 2 ** 30:.0f} GiB", token=token)
 
 
 def expect(args: list[str], count: int | tuple[int, int | None], usage: str) -> None:

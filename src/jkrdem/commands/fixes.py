@@ -64,6 +64,13 @@ def fix_gravity(runner, fix_id, group, args):
     expect(args, 5, usage)
     g = number(args[0], "the gravity magnitude g")
     d = [number(a, f"the {c} component of the gravity direction") for a, c in zip(args[2:], "xyz")]
+    if not any(d):
+        raise InputError(f"the gravity direction {' '.join(args[2:])} is the zero vector",
+                         token=args[-1])
+    # only the direction counts: scaled to 1 first, so that components such as 1e300 do not
+    # overflow the norm (which would make gravity silently zero)
+    big = max(abs(c) for c in d)
+    d = [c / big for c in d]
     runner.sim.add_fix(Gravity(fix_id, g, d, group))
 
 

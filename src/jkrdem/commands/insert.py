@@ -15,7 +15,7 @@ from ..insert import (InsertPack, InsertRateRegion, InsertStream, ParticleDistri
                       ParticleTemplateSphere, Pdf)
 from ..insert.pdf import STYLES as PDF_STYLES
 from ..insert.stream import mesh_fixes
-from .args import choice, expect, integer, number, yes_no
+from .args import INT64_MAX, check_particle_count, choice, expect, integer, number, yes_no
 
 _REFUSED = {   # LIGGGHTS keywords jkrdem does not implement: said plainly, not "unknown"
     "region_variable": "a region variable is not available yet",
@@ -43,8 +43,9 @@ def _seed(runner, tok: str) -> int:
         value = float(tok)
     except ValueError:
         raise InputError(f"bad seed '{tok}': expected a positive integer", token=tok) from None
-    if not (math.isfinite(value) and value == int(value) and value > 0):
-        raise InputError(f"bad seed '{tok}': expected a positive integer", token=tok)
+    if not (math.isfinite(value) and value == int(value) and 0 < value <= INT64_MAX):
+        raise InputError(f"bad seed '{tok}': expected a positive integer of at most "
+                         f"{INT64_MAX}", token=tok)
     seed = int(value)
     if not _primes_ok(seed) and "insert-seed" not in runner.notes:
         runner.notes.add("insert-seed")
@@ -121,9 +122,29 @@ def fix_particletemplate_sphere(runner, fix_id, group, args):
     if runner.sim.box is not None and not 1 <= t <= runner.sim.ntypes:
         raise InputError(f"atom_type {t} is not one of the box's types 1..{runner.sim.ntypes}",
                          token=kw["atom_type"][0])
-    runner.sim.add_fix(ParticleTemplateSphere(
+    template = ParticleTemplateSphere(
         fix_id, seed, _pdf(kw["radius"], "radius"), _pdf(kw["density"], "density"), t, group,
-        None if limit is None else number(limit[0], "volume_limit")))
+        None if limit is None else number(limit[0], "volume_limit"))
+    _check_mass_range(template, kw)
+    runner.sim.add_fix(template)
+
+
+def _check_mass_range(template, kw) -> None:
+    """The lightest and heaviest particles must have a mass that is a positive float: a radius
+    of 1e300 (or 1e-300) passes every sign check, then overflows (or underflows to a zero
+    mass) in the expectations the distributions are weighted by."""
+    r, rho = template.radius, template.density
+    try:
+        lightest = 4.0 / 3.0 * math.pi * r.lo ** 3 * rho.lo
+        heaviest = 4.0 / 3.0 * math.pi * r.hi ** 3 * rho.hi
+        expect_ = template.mass_expect
+    except OverflowError:
+        lightest = heaviest = expect_ = math.inf
+    if not all(0.0 < m < math.inf for m in (lightest, heaviest, expect_)):
+        words = " ".join(["radius", *kw["radius"], "density", *kw["density"]])
+        raise InputError(f"'{words}' gives particle masses outside the floating-point range "
+                         f"(lightest {lightest:.3g}, heaviest {heaviest:.3g})",
+                         token=kw["radius"][-1])
 
 
 def _templates(sim) -> list[str]:
@@ -283,8 +304,28 @@ def fix_insert_pack(runner, fix_id, group, args):
     value = integer(tok, key) if key == "particles_in_region" else number(tok, key)
     if "ntry_mc" in kw:
         opts["ntry_mc"] = integer(kw["ntry_mc"][0], "ntry_mc")
+    _check_pack_count(runner.sim, did, _region_id(runner.sim, kw, style), key, value, tok)
     runner.sim.add_fix(InsertPack(fix_id, seed, did, _region_id(runner.sim, kw, style), group,
                                   **{key: value}, **opts))
+
+
+def _check_pack_count(sim, did, rid, key, value, tok) -> None:
+    """How many particles the target asks for, at most (the region's bounding box in the box
+    stands for its volume), refused here if the memory cannot hold them."""
+    import numpy as np
+    dist = sim.fixes[did]
+    if key == "particles_in_region":
+        n = float(value)
+    elif key == "mass_in_region":
+        n = value / dist.mass_expect
+    else:
+        lo, hi = sim.regions[rid].bounds()
+        if sim.box is not None:
+            lo, hi = np.maximum(lo, sim.box.lo), np.minimum(hi, sim.box.hi)
+        with np.errstate(over="ignore", invalid="ignore"):
+            volume = float(np.prod(np.maximum(hi - lo, 0.0)))
+        n = value * volume / dist.volume_expect
+    check_particle_count(n, f"insert/pack {key} {tok} in region {rid}", tok)
 
 
 def fix_insert_rate_region(runner, fix_id, group, args):

@@ -2,10 +2,12 @@
 R``, ``displace_atoms G random dx dy dz seed``, and ``read_data file``."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..core.errors import InputError, unknown
-from .args import expect, integer, number, options
+from .args import check_particle_count, expect, integer, number, options
 
 LATTICE_STYLES = ("sc", "none")
 
@@ -15,11 +17,22 @@ class Lattice:
         self.spacing = spacing
         self.origin = np.asarray(origin, dtype=np.float64)
 
+    def _range(self, lo, hi):
+        a = self.spacing
+        with np.errstate(over="ignore", invalid="ignore"):
+            return (np.ceil((lo - self.origin * a) / a - 1e-12),
+                    np.ceil((hi - self.origin * a) / a - 1e-12))
+
+    def count(self, lo: np.ndarray, hi: np.ndarray) -> float:
+        """Points of the grid :meth:`points` builds (a float: it may be far beyond int64)."""
+        first, last = self._range(lo, hi)
+        n = np.prod(np.maximum(last - first, 0.0))
+        return float(n) if np.isfinite(n) else math.inf
+
     def points(self, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
         """Lattice points p with lo <= p < hi."""
         a = self.spacing
-        first = np.ceil((lo - self.origin * a) / a - 1e-12).astype(np.int64)
-        last = np.ceil((hi - self.origin * a) / a - 1e-12).astype(np.int64)
+        first, last = (v.astype(np.int64) for v in self._range(lo, hi))
         axes = [(np.arange(f, l) + o) * a for f, l, o in zip(first, last, self.origin)]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         return grid[np.all((grid >= lo) & (grid < hi), axis=1)]
@@ -60,7 +73,10 @@ def create_on_lattice(runner, args) -> None:
     if sim.box is None:
         raise InputError("create the box before create_atoms", token=args[1])
     t = integer(args[0], "the atom type T")
+    where = "the box" if args[1] == "box" else f"region {args[2] if len(args) > 2 else ''}"
+    what = f"the lattice sc {lattice.spacing:g} over {where}"
     if args[1] == "box":
+        check_particle_count(lattice.count(sim.box.lo, sim.box.hi), what, args[1])
         points = lattice.points(sim.box.lo, sim.box.hi)
         rest = args[2:]
     else:
@@ -69,7 +85,9 @@ def create_on_lattice(runner, args) -> None:
             raise unknown("region", args[2], sim.regions)
         region = sim.regions[args[2]]
         lo, hi = region.bounds()
-        points = lattice.points(np.maximum(lo, sim.box.lo), np.minimum(hi, sim.box.hi))
+        lo, hi = np.maximum(lo, sim.box.lo), np.minimum(hi, sim.box.hi)
+        check_particle_count(lattice.count(lo, hi), what, args[2])
+        points = lattice.points(lo, hi)
         points = points[region.contains(points)]
         rest = args[3:]
     options(runner, "create_atoms", rest, ("units",))

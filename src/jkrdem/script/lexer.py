@@ -88,6 +88,7 @@ def split_words(text: str) -> list[str]:
     A word that starts with ``'``, ``"`` or ``\"\"\"`` runs to the matching quote, which must be
     followed by white space or the end of the line; quotes inside a word are kept as they are.
     """
+    refuse_nul(text)
     words: list[str] = []
     i, n = 0, len(text)
     while True:
@@ -108,6 +109,15 @@ def split_words(text: str) -> list[str]:
             while i < n and not text[i].isspace():
                 i += 1
             words.append(text[start:i])
+
+
+def refuse_nul(text: str) -> None:
+    """A NUL character cannot be part of a word (the operating system refuses it in file
+    names, LAMMPS' C strings end at it): an InputError naming where it is."""
+    at = text.find("\0")
+    if at >= 0:
+        raise InputError(f"a NUL character (\\0) at character {at + 1} of the line: "
+                         f"{text[:at].strip()!r} ...", token="\\0")
 
 
 def first_word(text: str) -> str | None:

@@ -154,8 +154,9 @@ class Variables:
             except ValueError:
                 raise InputError(f"bad integer '{tok}' in {usage}", token=tok) from None
         first, last = (1, ints[0]) if len(ints) == 1 else ints
-        if last < 1 or first > last or first < 0:
-            raise InputError(f"bad loop range {first}..{last} ({usage}: N >= 1, N1 <= N2)",
+        if last < 1 or first > last or first < 0 or last >= 2 ** 63:
+            raise InputError(f"bad loop range {first}..{last} ({usage}: 1 <= N < 2^63, "
+                             "N1 <= N2)",
                              token=nums[-1])
         return Variable("loop", [], which=first - 1, last=last, pad=len(str(last)) if pad else 0)
 
@@ -173,7 +174,9 @@ class Variables:
         if not names:
             raise InputError("next needs at least one variable name", token="next")
         styles = set()
-        for name in names:
+        for k, name in enumerate(names):
+            if name in names[:k]:
+                raise InputError(f"variable '{name}' is named twice in next", token=name)
             var = self._get(name)
             if var.style not in ("index", "loop"):
                 raise InputError(f"next works on index and loop variables; '{name}' is "
@@ -342,10 +345,11 @@ class Variables:
             finally:
                 self._depth -= 1
         if word.startswith("c_"):
-            from ..compute.base import column, get_compute, parse_reference
+            from ..compute.base import check_peratom, column, get_compute, parse_reference
             ref = parse_reference(word)
             c = get_compute(self.sim, ref.name, word) if ref is not None else None
             if c is not None and c.peratom_cols is not None:
+                check_peratom(c, ref, word)
                 return np.asarray(column(c.compute_peratom(self.sim), ref), dtype=np.float64)
         return self._resolve_scalar(word)
 
