@@ -111,9 +111,11 @@ class Simulation:
         self._run_end = 0            # the step the current run ends on (its last kick is made)
         self.threads_now = 1         # numba threads of the running step (read once per change)
         self.write_policy = None     # where outputs may go (io/confine.py; the CLI confines)
+        self._script = None          # the script front end of command()/file() (script/runner)
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
+        """One line to the screen (unless ``quiet``), the log file and ``messages``."""
         self.messages.append(text)
         if self.log_stream is not None:
             self.log_stream.write(text + "\n")
@@ -122,6 +124,7 @@ class Simulation:
             print(text, flush=True)
 
     def warn(self, text: str, once: bool = True) -> None:
+        """``WARNING: text`` as a log line; ``once``: a text already warned is not repeated."""
         if once and text in self._warned:
             return
         self._warned.add(text)
@@ -129,6 +132,7 @@ class Simulation:
 
     # -- building -------------------------------------------------------------------------
     def set_units(self, name: str) -> None:
+        """``units si|cgs``: the unit system every number is read in (before the box)."""
         if self.box is not None:
             raise InputError("units must be set before the box is created", command="units")
         self.units = get_units(name)
@@ -138,12 +142,14 @@ class Simulation:
         self.dt = _DEFAULT_DT[self.units.name]
 
     def set_boundary(self, styles: Iterable[str]) -> None:
+        """``boundary x y z``: ``p`` periodic, ``f`` fixed, ``s``/``m`` shrink-wrapped."""
         from .core.box import parse_boundary
         if self.box is not None:
             raise InputError("boundary must be set before the box is created", command="boundary")
         self.boundary = tuple(parse_boundary(styles))
 
     def create_box(self, lo, hi, ntypes: int, boundary: Iterable[str] | None = None) -> Box:
+        """The box from ``lo`` to ``hi`` (length units) with ``ntypes`` atom (material) types."""
         if self.box is not None:
             raise InputError("the box exists already", command="create_box")
         if int(ntypes) < 1:
@@ -155,6 +161,9 @@ class Simulation:
         return self.box
 
     def add_particles(self, x, radius, density, *, type=1, v=None, omega=None) -> np.ndarray:
+        """Spheres at ``x`` (n, 3) of ``radius`` (length) and ``density`` (mass/length³),
+        atom ``type``, velocity ``v`` (length/time) and spin ``omega`` (rad/time); scalars
+        broadcast. Returns their ids."""
         if self.box is None:
             raise InputError("create the box before adding particles")
         t = np.atleast_1d(np.asarray(type))
@@ -195,6 +204,8 @@ class Simulation:
         self.materials.set(name, kind, values, ntypes=self.ntypes or None)
 
     def set_soft_particles(self, on: bool) -> None:
+        """``soft_particles yes``: Young's moduli below the unit system's limit are warned,
+        not refused."""
         self.materials.soft_particles = bool(on)
 
     def set_pair_model(self, model: ContactModel | str) -> None:
@@ -300,6 +311,8 @@ class Simulation:
                 self.state.v[rows, d] = value
 
     def add_fix(self, fix: Fix) -> Fix:
+        """Add a fix (integrator, gravity, wall, insertion, ...); an ID in use is replaced.
+        A fix declared again after ``read_restart`` takes back its stored state."""
         self._hook_cache.clear()
         if fix.id in self.fixes:
             self.unfix(fix.id)
@@ -311,6 +324,7 @@ class Simulation:
         return fix
 
     def unfix(self, fix_id: str) -> None:
+        """``unfix ID``: remove a fix (its per-particle fields go with it)."""
         if fix_id not in self.fixes:
             raise unknown("fix ID", fix_id, self.fixes, command="unfix")
         self._hook_cache.clear()
@@ -327,11 +341,13 @@ class Simulation:
         mask[rows] |= bit
 
     def group_bit(self, name: str) -> int:
+        """The bit of group ``name`` in the particles' ``mask``."""
         if name not in self.groups:
             raise unknown("group", name, self.groups)
         return self.groups[name]
 
     def group_rows(self, name: str) -> np.ndarray:
+        """Rows (``state`` order) of the particles in group ``name``."""
         return np.flatnonzero(self.state.mask & self.group_bit(name))
 
     @property
@@ -377,12 +393,73 @@ class Simulation:
                                                  "vz", "omegax", "omegay", "omegaz", "type"))
 
     # -- running --------------------------------------------------------------------------
+    # -- the script language (LAMMPS Python module semantics) ----------------------------
+    def _script_runner(self):
+        """The script front end these calls share with ``jkrdem run`` (one implementation:
+        variables, ``$``-substitution, ``include``, ``if``, ``jump``/``label``, ``print``,
+        ``&`` continuation)."""
+        if self._script is None:
+            from .script.runner import ScriptRunner
+            ScriptRunner(self, thermo=False)        # registers itself as self._script
+        return self._script
+
     def command(self, line: str) -> None:
-        """Run one LIGGGHTS/LAMMPS command, as the LAMMPS Python module's ``command``."""
-        if self._front_end is None:
-            from .commands import CommandRunner
-            self._front_end = CommandRunner(self)
-        self._front_end.execute(line)
+        """Run one line of the script language, as the LAMMPS Python module's ``command``;
+        a mistake raises :class:`jkrdem.InputError` (``command: message``)."""
+        self._script_runner().run_text(line, None)
+
+    def commands_list(self, lines: Iterable[str]) -> None:
+        """Run several lines in order (LAMMPS ``commands_list``); a line ending in ``&`` goes
+        on in the next, as in a script."""
+        self._script_runner().run_text("\n".join(lines), "<commands_list>")
+
+    def commands_string(self, text: str) -> None:
+        """Run a block of lines, as if it were a script (LAMMPS ``commands_string``)."""
+        self._script_runner().run_text(text, "<commands_string>")
+
+    def file(self, path: str) -> None:
+        """Run an input script file (LAMMPS ``file``); relative names inside it are found
+        from the working folder, then from the script's folder."""
+        self._script_runner().run_file(path)
+
+    def extract_variable(self, name: str):
+        """A variable's value now: float for equal-style (and index/loop/string values that
+        are numbers), str for other string values, a numpy array by particle id for atom-style
+        (LAMMPS ``extract_variable``)."""
+        store = self._script_runner().variables
+        if name not in store.names():
+            raise unknown("variable", name, store.names())
+        if store.style(name) == "atom":
+            values = store.evaluate_atom(name)
+            return values[np.argsort(self.state.id, kind="stable")]
+        if store.style(name) == "equal":
+            return store.number(name)           # full precision, not the %.15g of ${name}
+        text = store.value(name)
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
+    def extract_compute(self, compute_id: str):
+        """A compute's result now: its global scalar, else its global vector, else its
+        per-atom values ordered by particle id, else its local rows (LAMMPS
+        ``extract_compute``; which one a compute has is fixed by its style)."""
+        if compute_id not in self.computes:
+            raise unknown("compute", compute_id, self.computes)
+        c = self.computes[compute_id]
+        if getattr(c, "scalar", False):
+            return float(c.compute_scalar(self))
+        if getattr(c, "vector_size", 0):
+            return np.asarray(c.compute_vector(self))
+        if getattr(c, "peratom_cols", None) is not None:
+            return np.asarray(c.compute_peratom(self))[np.argsort(self.state.id, kind="stable")]
+        return np.asarray(c.compute_local(self))
+
+    def get_thermo(self, keyword: str) -> float:
+        """One thermo keyword's value now (``step``, ``atoms``, ``ke``, ``c_ID``, ``v_name``
+        ...; LAMMPS ``get_thermo``)."""
+        from .io.thermo import thermo_keyword
+        return thermo_keyword(self, keyword)
 
     def run(self, steps: int, progress: bool | None = None) -> None:
         """Advance ``steps`` time steps; ``run(0)`` only computes forces (as LAMMPS)."""
@@ -452,6 +529,7 @@ class Simulation:
         self._next_output = None
 
     def remove_output(self, output_id: str) -> None:
+        """``undump ID``: close and remove a dump (or the thermo output)."""
         if output_id not in self.outputs:
             raise unknown("dump ID", output_id, self.outputs)
         self.outputs.pop(output_id).close()

@@ -172,4 +172,5 @@ def test_refusals(lines, line, needle):
 
 
 def test_unterminated_quote():
-    assert "unterminated \" quote" in failing([], 'region r block 0 1 0 1 0 1 units "box')
+    # Simulation.command runs the script front end, whose lexer words it this way
+    assert 'unterminated double quote (")' in failing([], 'region r block 0 1 0 1 0 1 units "box')

@@ -103,8 +103,9 @@ def test_every_output_file_goes_through_os_replace(tmp_path, monkeypatch):
         for pattern in ("post/t_{}.txt", "post/p_{}.vtp", "post/u_{}.vtu", "post/k_{}.vtk",
                         "post/c_{}.vtp"):
             assert names.count(pattern.format(step)) == 1, pattern.format(step)
-    for pvd in ("post/p.pvd", "post/u.pvd", "post/k.pvd", "post/c.pvd"):
+    for pvd in ("post/p.pvd", "post/u.pvd", "post/c.pvd"):
         assert names.count(pvd) == 3            # rewritten after each snapshot
+    assert "post/k.pvd" not in names            # legacy .vtk: no .pvd (XML files only)
     assert names.count("post/single.txt") == 1  # published once, at the end of the run
     assert not [p for p in Path("post").iterdir() if p.name.startswith(".")]   # no temp left
     # nothing of that (nor its directory) was written outside os.replace

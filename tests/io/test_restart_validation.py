@@ -370,9 +370,14 @@ def test_unwritable_paths(tmp_path):
     sim = _bed()
     (tmp_path / "file").write_text("x")
     (tmp_path / "folder.h5").mkdir()
-    for name in ("file/sub/r.h5", "folder.h5"):
-        with pytest.raises(jkrdem.InputError, match="nothing was published"):
+    # through command(), the script front end's write check refuses them at the line (a file
+    # where a folder must be, a folder where the file must be); restart.py itself says that
+    # nothing was published
+    for name, why in (("file/sub/r.h5", "Not a directory"), ("folder.h5", "not a regular file")):
+        with pytest.raises(jkrdem.InputError, match=why):
             sim.command(f"write_restart {tmp_path / name}")
+        with pytest.raises(jkrdem.InputError, match="nothing was published"):
+            restart.write_restart(sim, tmp_path / name)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file", "folder.h5"]
     assert not any((tmp_path / "folder.h5").iterdir())
 

@@ -59,7 +59,7 @@ class ScriptRunner:
     """
 
     def __init__(self, sim, variables: dict[str, list[str]] | None = None, *,
-                 check: bool = False):
+                 check: bool = False, thermo: bool = True):
         from ..commands import CommandRunner
         self.sim = sim
         self.variables = Variables(sim, variables)
@@ -67,10 +67,13 @@ class ScriptRunner:
         if sim._front_end is None:
             sim._front_end = CommandRunner(sim)
         self.commands = sim._front_end
+        if getattr(sim, "_script", None) is None:
+            sim._script = self       # Simulation.command() runs its lines here too
         # scripts print thermo at the start and end of every run even without a thermo
-        # command, as LAMMPS does (the Python API stays quiet unless asked)
-        from ..io.thermo import ensure_thermo
-        ensure_thermo(sim)
+        # command, as LAMMPS does (the Python API, ``thermo=False``, stays quiet unless asked)
+        if thermo:
+            from ..io.thermo import ensure_thermo
+            ensure_thermo(sim)
         self.check = check
         if check:
             sim.check_mode = True
@@ -95,7 +98,8 @@ class ScriptRunner:
                                     else f"a file the script reads ({what})")
         return text
 
-    def run_text(self, text: str, filename: str = "<string>") -> None:
+    def run_text(self, text: str, filename: str | None = "<string>") -> None:
+        """Lines of script text; ``filename`` names them in messages (None: no location)."""
         self._run(filename, text)
 
     def _run(self, name: str, text: str) -> None:
@@ -116,7 +120,9 @@ class ScriptRunner:
                 continue
             line = frame.lines[frame.pos]
             frame.pos += 1
-            self.line(line.text, SourceLocation(frame.name, line.line))
+            # a single API command (no name) is its own location, as the LAMMPS module's
+            self.line(line.text, SourceLocation(frame.name, line.line)
+                      if frame.name is not None else None)
 
     # -- one line -------------------------------------------------------------------------
     def line(self, text: str, location: SourceLocation | None = None) -> None:
@@ -213,7 +219,7 @@ class ScriptRunner:
         relative to the directory of the current script file."""
         if os.path.exists(name) or os.path.isabs(name):
             return name
-        if self._frames:
+        if self._frames and self._frames[-1].name:
             here = os.path.dirname(self._frames[-1].name)
             if here:
                 candidate = os.path.join(here, name)
