@@ -60,21 +60,7 @@ VALID = Path(__file__).parents[1] / "scripts_corpus" / "valid"
 
 # Known failures whose cause lies outside the script front end: (regex on the failure text,
 # what happens, the file that must change). They pass but are printed; keep it short.
-KNOWN_FAILURES: list[tuple[str, str, str]] = [
-    (r"Segmentation fault.*insert/overlap\.py|ValueError: negative dimensions are not allowed",
-     "SIGSEGV or ValueError placing particles in a box 1e19-1e20 m wide (a region bound set "
-     "to 2^63 or 1e20): the insertion overlap grid's cell count overflows",
-     "src/jkrdem/insert/overlap.py"),
-    (r"Timeout.*neighbor/(collections|cells)\.py", "hang: particles thrown to ~1e300 m "
-     "(timestep or gravity 1e300) make the neighbour grid enormous",
-     "src/jkrdem/neighbor/collections.py"),
-    (r"SystemError: CPUDispatcher\(<function pair_forces", "internal error: a ZeroDivisionError "
-     "inside the numba pair kernel at velocities ~1e300 (gravity -1e300)",
-     "src/jkrdem/contact/pair.py"),
-    (r"SystemError: CPUDispatcher\(<function _candidates", "internal error: a ZeroDivisionError "
-     "inside the numba mesh-triangle search when move/mesh turns a mesh about a point 1e20 m "
-     "away", "src/jkrdem/neighbor/triangles.py"),
-]
+KNOWN_FAILURES: list[tuple[str, str, str]] = []      # fixed: see tests/core/test_blow_ups.py
 
 
 # -- the bases ---------------------------------------------------------------------------

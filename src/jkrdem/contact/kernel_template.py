@@ -132,7 +132,10 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, ti0, ti1, ti2, tj0, tj1, tj2)
 
 
-@njit(cache=True)
+# numpy's error model in every compiled law: a zero divisor (velocities blown up to 1e300)
+# gives inf/nan, which the state check reports with the step and particle, instead of an
+# exception inside the parallel loop that numba can only report as SystemError
+@njit(cache=True, error_model="numpy")
 def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts,
                 hist, coef, dt, update, create, side_j, side_ft, f, t):
     """Rows i0..i1-1 of ``drivers.pair_forces`` (the contact law inlined): zeroes the rows' f
@@ -211,10 +214,10 @@ def side_capacity(nl_start, nl_j, bounds):
 
 # a compiled, not inlined, copy of the pair law for the output table: it runs when a dump or
 # compute asks, so it need not pay another inlining of the whole law at its first use
-_contact_call = njit(cache=True)(_contact.py_func)
+_contact_call = njit(cache=True, error_model="numpy")(_contact.py_func)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, shifts, hist,
                   coef, dt):
     """Per-contact table for output (force chains): every pair in contact or bonded now, with

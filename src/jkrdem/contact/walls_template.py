@@ -17,7 +17,7 @@ from jkrdem.contact.kernel_template import _contact_core
 # One compiled (not inlined) copy of the contact law for every wall kernel: it is compiled once
 # for plane, cylinder and mesh walls instead of inlined into each (a new model combination
 # compiles in half the time), and a wall holds few contacts, so the call costs little.
-_wall_contact = njit(cache=True)(_contact_core.py_func)
+_wall_contact = njit(cache=True, error_model="numpy")(_contact_core.py_func)
 from jkrdem.contact.mesh_contacts import (_KMAX, _copy1, _copy2, _fill1, _fill2,  # noqa: E402
                                            _match_slots, _one_contact_per_point,
                                            _potential_contacts)
@@ -36,7 +36,7 @@ def _add_wall_contact(i, res, f, torque):
 
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, params, wall_type,
                      wall_v, hists, coef, dt, update, f, torque):
     """Particles i0..i1-1 against the primitive walls of one contact model, wall after wall
@@ -119,7 +119,7 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1,
         _add_wall_contact(i, res, f, torque)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _mesh_chunk(i0, i1, x, v, omega, radius, mass, ptype, cand_start, cand_tri, tris,
                 tri_normal, tri_type, tri_vel_a, tri_vel_w, reach, slot_tri, slot_hist, slot_n,
                 force_tri, slot_f, slot_q, coef, dt, update, f, torque):

@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from ..core.errors import InputError
+
 _MAX_CELLS = 2_000_000
 
 
@@ -129,11 +131,15 @@ class OverlapGrid:
         lo = np.where(periodic, box.lo, np.asarray(lo, dtype=np.float64))
         hi = np.where(periodic, box.hi, np.asarray(hi, dtype=np.float64))
         length = np.maximum(hi - lo, 1e-300)
-        size = max(2.0 * r_max, 1e-300)
-        ncell = np.maximum(1, np.floor(length / size)).astype(np.int64)
-        while np.prod(ncell) > _MAX_CELLS:
+        if not (np.isfinite(length).all() and length.max() <= 1e100):
+            raise InputError(f"insertion region spans {length.max():g}: beyond ±1e100 no "
+                             "particle can be placed apart from another", token="region")
+        # the cell count in floating point: a region of 1e20 m over millimetre cells overflows
+        # int64 (a negative or wrapped count gave a crash or 'negative dimensions')
+        size = max(2.0 * r_max, float(length.max()) / _MAX_CELLS, 1e-300)
+        while np.prod(np.maximum(1.0, np.floor(length / size))) > _MAX_CELLS:
             size *= 1.26
-            ncell = np.maximum(1, np.floor(length / size)).astype(np.int64)
+        ncell = np.maximum(1, np.floor(length / size)).astype(np.int64)
         self.lo, self.length, self.ncell, self.periodic = lo, length, ncell, periodic
         self.inv = ncell / length
         self.head = np.full(int(np.prod(ncell)), -1, dtype=np.int64)

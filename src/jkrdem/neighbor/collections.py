@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..core.errors import InputError
+from ..core.errors import InputError, SimulationError
 
 AUTO_RATIO = 2.0      # r_max / r_min above which ``auto`` splits the particles
 CLASS_RATIO = 2.0     # radius range of one automatic collection
@@ -168,7 +168,16 @@ def _grid_shapes(rmax, factor, extra, length):
     (cached: between builds they rarely change, and numpy on tiny arrays is slow; callers
     must not write into them)."""
     rmax, factor, length = np.array(rmax), np.array(factor), np.array(length)
-    size = np.maximum(factor * (2.0 * rmax + extra), 1e-300)
+    if not (np.isfinite(length).all() and length.max() <= 1e100):
+        # a shrink-wrapped box that followed particles thrown to ~1e300 (a blow-up)
+        raise SimulationError(f"the box has grown to {length.max():g} along an axis: particles "
+                              "flew off; likely cause: the time step or a force (gravity) is "
+                              "far too large")
+    # start near the size the cell budget allows: from the contact size, a huge box would
+    # take thousands of coarsening rounds
+    size = np.maximum(factor * (2.0 * rmax + extra),
+                      float(np.prod(length)) ** (1.0 / 3.0) / MAX_CELLS ** (1.0 / 3.0) / 2.0)
+    size = np.maximum(size, 1e-300)
     while True:
         per_axis = np.maximum(1.0, np.floor(length[None, :] / size[:, None]))
         # counted in floating point: a box of kilometres over millimetre cells overflows int64

@@ -63,7 +63,9 @@ def _bin_triangles(tris, lo, inv_h, dims, grow):
     return count, items
 
 
-@njit(cache=True, parallel=True)
+# numpy's error model: a degenerate triangle's zero divisor gives inf, not an exception inside
+# the parallel loop (numba reports those as SystemError)
+@njit(cache=True, parallel=True, error_model="numpy")
 def _candidates(x, radius, extra, tris, lo, inv_h, dims, cell_start, cell_items):
     n = x.shape[0]
     cell = np.full(n, -1, dtype=np.int64)

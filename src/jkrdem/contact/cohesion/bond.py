@@ -82,7 +82,7 @@ def _break(h, touching):
 
 # compiled once for every model combination with bonds and called, not inlined into the pair
 # kernel: inlined, its branches doubled the kernel's first compile (13.5 s for jkr + bond)
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bond(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2, wj0, wj1, wj2,
          h, c, dt, update, create):
     zero = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
