@@ -108,10 +108,10 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1,
         ny = n1 if a1 == 1 else (n2 if a2 == 1 else 0.0)
         nz = n2 if a2 == 2 else 0.0
     dist = max(abs(d), 1e-300)      # a centre exactly on the wall still gets a normal
-    # the compiled copy of the law, not inlined: inlined, the walls ran 14% faster but their
-    # first compile (in the second process, beside the pair kernel's) took longer than the
-    # pair kernel's, and a new model combination would wait for it
-    res = _wall_contact(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0, ri, mass[i],
+    # the law inlined (14% faster walls than calling the compiled copy that the mesh walls
+    # use): with the parallel loop shared by every combination (``drivers.py``) this chunk
+    # compiles, in the second process, within the pair chunk's time
+    res = _contact_core(nx * dist, ny * dist, nz * dist, dist * dist, ri, ri, 0.0, ri, mass[i],
                         v[i, 0], v[i, 1], v[i, 2], u0, u1, u2,
                         omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, hist[i],
                         coef[ptype[i] - 1, wall_type - 1], dt, update)

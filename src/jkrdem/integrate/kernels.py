@@ -21,7 +21,9 @@ def warm(kernel, args) -> None:
         pass
 
 
-@njit(cache=True, parallel=True)
+# the integrators divide by masses and radii, which are validated positive: numpy's error
+# model drops numba's per-division zero test (and its exception path) from the loops
+@njit(cache=True, parallel=True, error_model="numpy")
 def initial_integrate(x, v, omega, f, torque, mass, radius, mask, groupbit, dt):
     """Half kick of v and ω, then drift of x."""
     half = 0.5 * dt
@@ -36,7 +38,7 @@ def initial_integrate(x, v, omega, f, torque, mass, radius, mask, groupbit, dt):
             x[i, d] += dt * v[i, d]
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def final_integrate(v, omega, f, torque, mass, radius, mask, groupbit, dt):
     half = 0.5 * dt
     for i in prange(v.shape[0]):
@@ -96,7 +98,7 @@ def max_speed(v):
 
 
 # -- fused passes (integrate/plan.py decides when they apply) --------------------------------
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit, dt, x_ref,
                             skin_sq, relative, lo, hi, ref_lo, ref_hi, kick, g, gbit):
     """``initial_integrate``, the neighbour-list displacement test and the state check in one
@@ -175,7 +177,7 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
     return must_rebuild(dmax, spread, skin_sq, relative), 0 if inside else 1
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model="numpy")
 def final_integrate_gravity(v, omega, f, torque, mass, radius, mask, groupbit, dt, g, gbit):
     """Gravity m·g on the particles of ``gbit`` (added to f, as ``fix gravity`` would have)
     and ``final_integrate`` of ``groupbit`` in one pass."""
