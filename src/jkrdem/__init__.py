@@ -1,5 +1,5 @@
 """jkrdem — discrete element method for cohesive granular materials (JKR contact model)."""
-from importlib import import_module
+from ._lazy import lazy_names
 
 from .core.errors import InputError, JkrdemError, PhysicsError, SimulationError
 from .contact.model import ContactModel, parse_model
@@ -21,13 +21,4 @@ __all__ = ["Simulation", "ContactModel", "parse_model", "NVESphere", "Gravity", 
            "JkrdemError", "InputError", "PhysicsError", "SimulationError", "__version__"]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        value = getattr(import_module(_LAZY[name], __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'jkrdem' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_names(globals(), _LAZY)

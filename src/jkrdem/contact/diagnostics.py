@@ -5,6 +5,15 @@ from numba import njit
 from .history import ACTIVE
 
 
+@njit(cache=True, inline="always")
+def _distance_sq(x, i, j, shift):
+    d2 = 0.0
+    for d in range(3):
+        dd = x[i, d] - x[j, d] + shift[d]
+        d2 += dd * dd
+    return d2
+
+
 @njit(cache=True)
 def contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist):
     """Per-particle number of active contacts, and how many of all contacts are in the neck
@@ -17,11 +26,7 @@ def contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist):
             if hist[k, ACTIVE] == 0.0:
                 continue
             j = nl_j[k]
-            s = nl_image[k]
-            d2 = 0.0
-            for d in range(3):
-                dd = x[i, d] - x[j, d] + shifts[s, d]
-                d2 += dd * dd
+            d2 = _distance_sq(x, i, j, shifts[nl_image[k]])
             per[i] += 1
             per[j] += 1
             if np.sqrt(d2) > radius[i] + radius[j]:
@@ -45,11 +50,7 @@ def start_overlaps(x, radius, nl_start, nl_j, nl_image, shifts):
     for i in range(x.shape[0]):
         for k in range(nl_start[i], nl_start[i + 1]):
             j = nl_j[k]
-            s = nl_image[k]
-            d2 = 0.0
-            for d in range(3):
-                dd = x[i, d] - x[j, d] + shifts[s, d]
-                d2 += dd * dd
+            d2 = _distance_sq(x, i, j, shifts[nl_image[k]])
             r = np.sqrt(d2)
             frac = (radius[i] + radius[j] - r) / min(radius[i], radius[j])
             deep += frac > DEEP_OVERLAP

@@ -1,5 +1,5 @@
 """Walls: primitive planes and cylinders, triangle meshes (STL) and their prescribed motion."""
-from importlib import import_module
+from .._lazy import lazy_names
 
 # imported on first use: a run with primitive walls only never loads the mesh modules
 _LAZY = {"MeshSurface": ".mesh", "TriangleMesh": ".mesh", "MeshWall": ".mesh_wall",
@@ -8,13 +8,4 @@ _LAZY = {"MeshSurface": ".mesh", "TriangleMesh": ".mesh", "MeshWall": ".mesh_wal
 __all__ = ["PlaneWall", "CylinderWall", "TriangleMesh", "MeshSurface", "MeshWall", "MoveMesh"]
 
 
-def __getattr__(name: str):
-    if name in _LAZY:
-        value = getattr(import_module(_LAZY[name], __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'jkrdem.walls' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_LAZY))
+__getattr__, __dir__ = lazy_names(globals(), _LAZY)
