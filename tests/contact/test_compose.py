@@ -78,3 +78,42 @@ def test_changed_model_is_not_served_stale_code(tmp_path):
     assert again["f_over_fc"] == jkr["f_over_fc"] and again["hits"] >= 1
     # the parallel loop is shared by every combination: compiled with hertz, loaded for jkr
     assert hertz["loop_misses"] == 1 and jkr["loop_misses"] == 0
+
+
+def test_kernel_cache_only_in_a_private_folder(tmp_path, monkeypatch):
+    """Generated kernels are code this process runs: a cache folder others may write into is
+    not used (a fresh private folder is), and what runs is the source generated in memory."""
+    shared = tmp_path / "shared"
+    shared.mkdir()
+    os.chmod(shared, 0o777)
+    monkeypatch.setenv("JKRDEM_CACHE_DIR", str(shared))
+    chosen = compose.cache_dir()
+    assert chosen != shared and compose.private_dir(chosen)
+    os.chmod(shared, 0o700)
+    assert compose.cache_dir() == shared and compose.private_dir(shared)
+    link = tmp_path / "link"
+    link.symlink_to(shared)
+    assert not compose.private_dir(link)
+
+
+def test_generated_file_changed_on_disk_is_not_what_runs(tmp_path, monkeypatch):
+    """Someone swaps the generated file between its check and its use: what runs is still
+    the source generated in this process."""
+    monkeypatch.setenv("JKRDEM_CACHE_DIR", str(tmp_path / "k"))
+    compose.compose.cache_clear()
+    compose._cache_folder.cache_clear()
+    real_replace = os.replace
+
+    def replace_then_tamper(src, dst):
+        real_replace(src, dst)
+        Path(dst).write_text("raise SystemExit('tampered')\n")
+
+    try:
+        monkeypatch.setattr(compose.os, "replace", replace_then_tamper)
+        module = compose.compose("hertz", "history")
+        monkeypatch.setattr(compose.os, "replace", real_replace)
+        assert hasattr(module, "_pair_chunk")
+        assert Path(module.__file__).read_text().startswith("raise SystemExit")
+    finally:
+        compose.compose.cache_clear()
+        compose._cache_folder.cache_clear()

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import importlib.util
 import os
+import stat
 import sys
 import tempfile
 from pathlib import Path
@@ -54,19 +54,33 @@ _WALL_TEMPLATE = _CONTACT_DIR / "walls_template.py"
 _WALL_MARKER = "# --- wall kernels (appended by the composer) ---"
 
 
+def private_dir(path: Path) -> bool:
+    """Whether ``path`` is a real folder of this user that nobody else may write into (the
+    kernels imported from it are code this process runs)."""
+    try:
+        st = os.lstat(path)
+    except OSError:
+        return False
+    return (stat.S_ISDIR(st.st_mode) and st.st_uid == os.getuid()
+            and not st.st_mode & (stat.S_IWGRP | stat.S_IWOTH))
+
+
 def cache_dir() -> Path:
-    """Where generated kernels live: $JKRDEM_CACHE_DIR, else ~/.cache/jkrdem/kernels."""
+    """Where generated kernels live: $JKRDEM_CACHE_DIR, else ~/.cache/jkrdem/kernels — if it
+    is this user's and writable by nobody else; otherwise a fresh private folder for this
+    process (kernels then compile again in each process, but no one else's file is run)."""
     root = os.environ.get("JKRDEM_CACHE_DIR")
     path = Path(root) if root else Path.home() / ".cache" / "jkrdem" / "kernels"
     try:
-        path.mkdir(parents=True, exist_ok=True)
+        path.mkdir(mode=0o700, parents=True, exist_ok=True)
         probe = path / ".write-test"
         probe.touch()
         probe.unlink()
+        if private_dir(path):
+            return path
     except OSError:
-        path = Path(tempfile.gettempdir()) / "jkrdem-kernels"
-        path.mkdir(parents=True, exist_ok=True)
-    return path
+        pass
+    return Path(tempfile.mkdtemp(prefix="jkrdem-kernels-"))
 
 
 @functools.lru_cache(maxsize=None)
@@ -118,14 +132,21 @@ def compose(normal: str, tangential: str, rolling: str = "off", cohesion: str = 
                                                          ("cohesion", cohesion)) if name != "off")
     tag = f"{normal.replace('/', '_')}__{tangential}{extra}__{_source_hash()}"
     name = f"jkrdem_kernel_{tag}"
-    path = cache_dir() / f"{name}.py"
+    path = _cache_folder() / f"{name}.py"
     if not path.exists() or path.read_text() != source:
         # write then rename, so a concurrent process never imports half a file
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
         tmp.write_text(source)
         os.replace(tmp, path)
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
+    # run the source generated here, not the file read back: what executes is what was
+    # generated, whatever happens to the file; the file only names the code for numba's cache
+    module = ModuleType(name)
+    module.__file__ = str(path)
     sys.modules[name] = module
-    spec.loader.exec_module(module)
+    exec(compile(source, str(path), "exec"), module.__dict__)
     return module
+
+
+@functools.lru_cache(maxsize=1)
+def _cache_folder() -> Path:
+    return cache_dir()
