@@ -2,8 +2,8 @@
 
 The first run of a model combination compiles its pair chunk function and each wall chunk
 function it uses (``drivers`` holds the parallel loops, compiled once for all combinations),
-one after the other (numba holds the interpreter while it compiles): about 4 s and 2 s for
-``jkr/general``. The kernels are cached on disk (``cache=True``), so a second process can
+one after the other (numba holds the interpreter while it compiles): about 2.6 s and 3.2 s
+for ``jkr/general`` with a plane wall. The kernels are cached on disk (``cache=True``), so a second process can
 compile the wall kernels for the exact argument types of the coming calls while this one
 compiles the pair kernel; this process then loads them from the cache. The start-up of a new
 combination becomes the longer of the two instead of their sum.
