@@ -324,6 +324,7 @@ def _start(cases: list[dict], work: Path, tag: str) -> tuple[subprocess.Popen, P
 def run_cases(cases: list[dict], work: Path) -> tuple[dict, dict]:
     """{k: result} of the cases that finished and {k: why} of those that killed or hung
     their driver process; the cases after such one go on in a new process."""
+    from fuzz_driver import wait_batch     # the parent only: drivers run this file alone
     results, dead = {}, {}
     pending = [cases[i::BATCHES] for i in range(BATCHES)]
     restarts = 0
@@ -334,28 +335,10 @@ def run_cases(cases: list[dict], work: Path) -> tuple[dict, dict]:
                 running.append((i, todo) + _start(todo, work, f"{i}-{restarts}"))
         pending = [[] for _ in range(BATCHES)]
         for i, todo, proc, _ in running:
-            try:
-                stdout, stderr = proc.communicate(timeout=CASE_TIMEOUT * len(todo) + 120)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                stdout, stderr = proc.communicate()
-            started = None
-            for line in stdout.splitlines():
-                if line.startswith("START "):
-                    started = int(line.split()[1])
-                elif line.startswith("{"):
-                    result = json.loads(line)
-                    results[result["k"]] = result
-                    started = None
+            started, why = wait_batch(proc, len(todo), CASE_TIMEOUT, results, 1500)
             if started is not None:
-                why = ("hang (no result within the time limit)" if "Timeout" in stderr
-                       else f"the process ended with status {proc.returncode}"
-                       + (" (a signal)" if proc.returncode < 0 else ""))
-                dead[started] = f"{why}; its stderr ends: {stderr[-1500:]}"
-                after = [c for c in todo if c["k"] > started]
-                pending[i] = after
-            elif proc.returncode != 0:
-                raise AssertionError(f"driver process failed: {stderr[-3000:]}")
+                dead[started] = why
+                pending[i] = [c for c in todo if c["k"] > started]
         restarts += 1
         if len(dead) > 40:
             break

@@ -283,6 +283,7 @@ def _start(cases: list[dict], work: Path, tag: str) -> subprocess.Popen:
 def run_cases(cases: list[dict], work: Path) -> tuple[dict, dict]:
     """{k: result} of the cases that finished, {k: why} of those that killed or hung their
     driver process; the cases after such a one go on in a new process."""
+    from fuzz_driver import wait_batch     # the parent only: drivers run this file alone
     warm = [{"k": -1 - i, "base": name, "script": text, "kinds": [], "what": "unmutated",
              "mode": "run"}
             for i, (name, text) in enumerate(bases().items())]
@@ -294,28 +295,11 @@ def run_cases(cases: list[dict], work: Path) -> tuple[dict, dict]:
                    for i, todo in enumerate(pending) if todo]
         pending = [[] for _ in range(BATCHES)]
         for i, todo, proc in running:
-            try:
-                stdout, stderr = proc.communicate(timeout=CASE_TIMEOUT * len(todo) + 120)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                stdout, stderr = proc.communicate()
-            started = None
-            for line in stdout.splitlines():
-                if line.startswith("START "):
-                    started = int(line.split()[1])
-                elif line.startswith("{"):
-                    result = json.loads(line)
-                    results[result["k"]] = result
-                    started = None
+            started, why = wait_batch(proc, len(todo), CASE_TIMEOUT, results, 2000)
             if started is not None:
-                why = ("hang (no result within the time limit)" if "Timeout" in stderr
-                       else f"the process ended with status {proc.returncode}"
-                       + (" (a signal)" if proc.returncode < 0 else ""))
-                dead[started] = f"{why}; its stderr ends: {stderr[-2000:]}"
+                dead[started] = why
                 pending[i] = [c for c in todo if c["k"] > started
                               or (started < 0 and c["k"] < started)]
-            elif proc.returncode != 0:
-                raise AssertionError(f"driver process failed: {stderr[-3000:]}")
         restarts += 1
         if len(dead) > 40:
             break
