@@ -18,7 +18,7 @@ from .contact.diagnostics import DEEP_OVERLAP, contact_counts, start_overlaps
 from .contact.model import ContactModel
 from .contact.pair import PairInteraction
 from .core.box import Box
-from .core.errors import InputError, SimulationError, unknown
+from .core.errors import InputError, SimulationError, finite_number, unknown
 from .core.materials import Materials
 from .core.state import ParticleState
 from .core.units import get_units
@@ -38,18 +38,6 @@ _SERIAL_BELOW = 2000
 EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass", "density", "image")
 _MAX_GROUPS = 32
 _NO_OUTPUT = 1 << 62
-
-
-def _finite(value, what: str) -> float:
-    """``value`` as a float, refused when it is no number or not finite (NaN slips through
-    every comparison that would otherwise catch a bad value)."""
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise InputError(f"{what} must be a number, got {value!r}", token=str(value)) from None
-    if not np.isfinite(number):
-        raise InputError(f"{what} must be a finite number, got {number!r}", token=str(value))
-    return number
 
 
 def _plain(value):
@@ -220,7 +208,7 @@ class Simulation:
         largest radius is more than twice the smallest (``neighbor/collections.py``); ``multi``
         keeps the collections set by :meth:`set_neighbor_collections` (size-based by default).
         None keeps the style."""
-        if not _finite(skin, "neighbor skin") >= 0:
+        if not finite_number(skin, "neighbor skin") >= 0:
             raise InputError(f"neighbor skin must be >= 0, got {skin}", token=str(skin))
         self.neighbor.skin = float(skin)
         if style is not None:
@@ -357,7 +345,7 @@ class Simulation:
 
     @dt.setter
     def dt(self, value: float) -> None:
-        value = _finite(value, "time step")
+        value = finite_number(value, "time step")
         if not value > 0.0:
             raise InputError(f"the time step must be > 0, got {value!r}", token=str(value),
                              command="timestep")
@@ -367,7 +355,7 @@ class Simulation:
         """``set ... diameter|density|x|y|z|vx|vy|vz value`` on the given particle rows."""
         s = self.state
         if name != "type":
-            value = _finite(value, name)
+            value = finite_number(value, name)
         if name == "diameter":
             if value <= 0:
                 raise InputError(f"diameter must be positive, got {value}")

@@ -8,6 +8,7 @@ nothing else should ever reach a user as a traceback.
 from __future__ import annotations
 
 import difflib
+import math
 from dataclasses import dataclass
 from typing import Iterable
 
@@ -93,3 +94,15 @@ def did_you_mean(token: str, allowed: Iterable[str]) -> str | None:
 def unknown(what: str, token: str, allowed: Iterable[str], **kw) -> InputError:
     """The standard 'unknown <what> '<token>'' error with allowed list and suggestion."""
     return InputError(f"unknown {what} '{token}'", token=token, allowed=sorted(allowed), **kw)
+
+
+def finite_number(value, what: str) -> float:
+    """``value`` as a float, refused (InputError) when it is no number or not finite: NaN
+    slips through every comparison that would otherwise catch a bad value."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{what} must be a number, got {value!r}", token=str(value)) from None
+    if not math.isfinite(number):
+        raise InputError(f"{what} must be a finite number, got {number!r}", token=str(value))
+    return number

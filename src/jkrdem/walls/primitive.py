@@ -15,18 +15,11 @@ from ..contact.history import ACTIVE, row_length
 from ..contact.model import ContactModel, parse_model
 from ..contact.table import build_table
 from ..contact.wall_shapes import CYLINDER, PLANE
-from ..core.errors import InputError, unknown
+from ..core.errors import InputError, finite_number, unknown
 from ..integrate.fixes import Fix
 
 PLANES = {"xplane": 0, "yplane": 1, "zplane": 2}
 CYLINDERS = {"xcylinder": 0, "ycylinder": 1, "zcylinder": 2}
-
-
-def _finite(value, what: str) -> float:
-    number = float(value)
-    if not np.isfinite(number):
-        raise InputError(f"{what} must be a finite number, got {number!r}", token=str(value))
-    return number
 
 
 def wall_model(model: ContactModel | str, wall_id: str) -> ContactModel:
@@ -167,7 +160,7 @@ class PlaneWall(PrimitiveWall):
             raise unknown("primitive wall", plane, PLANES)
         self.plane = plane
         self.axis = PLANES[plane]
-        self.position = _finite(position, f"{plane} position")
+        self.position = finite_number(position, f"{plane} position")
         self.velocity = np.zeros(3)
 
     def setup(self, sim) -> None:
@@ -192,12 +185,13 @@ class CylinderWall(PrimitiveWall):
         super().__init__(id, model, material_type, group)
         if cylinder not in CYLINDERS:
             raise unknown("primitive wall", cylinder, CYLINDERS)
-        if not _finite(radius, f"{cylinder} radius") > 0:
+        if not finite_number(radius, f"{cylinder} radius") > 0:
             raise InputError(f"{cylinder} radius must be positive, got {radius}", token=str(radius))
         self.cylinder = cylinder
         self.axis = CYLINDERS[cylinder]
         self.radius = float(radius)
-        self.center = (_finite(c1, f"{cylinder} centre"), _finite(c2, f"{cylinder} centre"))
+        self.center = (finite_number(c1, f"{cylinder} centre"),
+                       finite_number(c2, f"{cylinder} centre"))
 
     def wall_row(self):
         return CYLINDER, self.axis, (self.radius, *self.center), np.zeros(3)
