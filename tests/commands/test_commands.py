@@ -22,7 +22,8 @@ FOUR = BOX + tuple(f"create_atoms {t} single {x} 0.5 0.5 units box"
 def test_split_line_comments_and_quotes():
     assert split_line("fix  m1 all   gravity 9.81 # vector 0 0 -1") == ["fix", "m1", "all",
                                                                      "gravity", "9.81"]
-    assert split_line('print "a # b"  \'c d\' e"f g"') == ["print", "a # b", "c d", "ef g"]
+    # LAMMPS groups words by a quote only at the start of a word
+    assert split_line('print "a # b"  \'c d\' e"f g"') == ["print", "a # b", "c d", 'e"f', 'g"']
     assert split_line("   # only a comment") == [] and split_line("") == []
     sim = Simulation(quiet=True)
     sim.command("# nothing")

@@ -123,3 +123,30 @@ def test_insert_pack_target_beyond_the_memory_is_refused_at_its_line():
                  "insert_every once volumefraction_region 0.2 region reg\n")
     assert text.startswith("in.fuzz:6: fix: insert/pack volumefraction_region 0.2 in region "
                            "reg makes about ")
+
+
+MATERIAL = """\
+fix m1 all property/global youngsModulus peratomtype 5e6
+fix m2 all property/global poissonsRatio peratomtype 0.25
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-6
+"""
+
+
+def test_a_kilometre_box_of_a_millimetre_sphere_runs_from_a_script():
+    # issue 11: the neighbour cell count overflowed and the run segfaulted
+    sim = Simulation(quiet=True)
+    ScriptRunner(sim).run_text(
+        BOX.replace("0 0.01 0 0.01 0 0.01", "-3000 3000 -3000 3000 -3000 3000") + MATERIAL
+        + "create_atoms 1 single 0 0 0 units box\nset atom 1 diameter 0.002 density 2500\n"
+        "run 10\n", "in.km")
+    assert sim.step == 10
+
+
+def test_a_diameter_of_a_million_metres_in_a_centimetre_box_is_refused():
+    text = error(BOX + MATERIAL + "create_atoms 1 single 0.005 0.005 0.005 units box\n"
+                 "set atom 1 diameter 1e6 density 2500\nrun 10\n")
+    assert "in.fuzz:13: run" in text and "wider than the box" in text and "check the units" in text

@@ -102,6 +102,34 @@ def test_self_reference_is_an_error_not_a_recursion_crash():
         v.evaluate("v_a")
 
 
+def test_a_cycle_through_others_names_the_whole_cycle():
+    v = Variables()
+    v.define(["a", "equal", "v_b"])
+    v.define(["b", "equal", "2*v_c"])
+    v.define(["c", "equal", "v_a"])
+    with pytest.raises(InputError, match="refers to itself: a -> b -> c -> a"):
+        v.evaluate("v_a")
+
+
+def _chain(length, style="equal"):
+    v = Variables()
+    v.define(["v0", style, "1"])
+    for i in range(1, length + 1):
+        v.define([f"v{i}", style, f"v_v{i - 1}+1"])
+    return v
+
+
+def test_a_long_chain_of_equal_variables_is_not_a_self_reference():
+    # issue 11: a chain of 39 was refused as "refers to itself"
+    assert _chain(39).evaluate("v_v39") == 40.0
+    assert _chain(99).evaluate("v_v99") == 100.0
+
+
+def test_a_chain_beyond_the_nesting_limit_says_so_rather_than_crashing():
+    with pytest.raises(InputError, match="more than 100 nested variables"):
+        _chain(400).evaluate("v_v400")
+
+
 def test_boolean_formulas_compare_words():
     v = Variables()
     assert v.evaluate_boolean("jkr == jkr") == 1.0
@@ -125,3 +153,28 @@ def test_a_word_variable_in_a_formula_is_named():
     with pytest.raises(InputError) as err:
         v.evaluate("v_MODEL + 1")
     assert str(err.value) == "variable 'MODEL' (index) is 'jkr', which is not a number"
+
+
+@pytest.mark.parametrize("text, message", [
+    ("(" * 3000 + "1" + ")" * 3000, "more than 64 deep"),       # issue 11: was a RecursionError
+    ("-" * 3000 + "1", "more than 64 deep"),
+    ("sqrt(" * 70 + "1" + ")" * 70, "more than 64 deep"),
+    ("1" + "+1" * 3000, "chains more than 256 operations"),
+])
+def test_a_formula_beyond_the_nesting_limits_is_an_input_error(text, message):
+    with pytest.raises(InputError, match=message):
+        Variables().evaluate(text)
+
+
+def test_formulas_within_the_limits_evaluate():
+    assert Variables().evaluate("(" * 64 + "1" + ")" * 64) == 1.0
+    assert Variables().evaluate("1" + "+1" * 255) == 256.0
+
+
+def test_deep_formulas_in_a_long_chain_of_variables_are_an_input_error():
+    v = Variables()
+    v.define(["v0", "equal", "1"])
+    for i in range(1, 100):
+        v.define([f"v{i}", "equal", "(" * 60 + f"v_v{i - 1}" + ")" * 60 + "+1" * 190])
+    with pytest.raises(InputError, match="too many nested variables and operations"):
+        v.evaluate("v_v99")

@@ -70,3 +70,35 @@ def test_closing_quote_must_end_the_word():
 
 def test_windows_line_ends_and_form_feeds_do_not_shift_line_numbers():
     assert texts("units si &\r\n  \fx\r\nrun 1\r\n") == [(1, "units si   \fx"), (3, "run 1")]
+
+
+@pytest.mark.parametrize("space", ["\u00a0", "\u202f", "\u2003", "\u200b", "\u3000"])
+def test_a_unicode_space_inside_a_word_is_refused_not_split_at(space):
+    # issue 11: Python's str.split() split "fix\u00a0nve" into two words silently
+    with pytest.raises(InputError, match=f"U\\+{ord(space):04X}.*spaces and tabs only"):
+        split_words(f"fix{space}m1 all gravity 9.81 vector 0 0 -1")
+
+
+def test_a_unicode_space_inside_quotes_is_text():
+    assert split_words('print "a\u00a0b"') == ["print", "a\u00a0b"]
+
+
+def test_a_non_breaking_space_in_a_script_is_reported_at_its_line(tmp_path):
+    from jkrdem import Simulation
+    from jkrdem.script import ScriptRunner
+    script = tmp_path / "in.nbsp"
+    script.write_text("variable a equal 1\nfix\u00a0g all gravity 9.81 vector 0 0 -1\n")
+    with pytest.raises(InputError) as err:
+        ScriptRunner(Simulation(quiet=True)).run_file(str(script))
+    assert "in.nbsp:2" in str(err.value) and "non-breaking space (U+00A0)" in str(err.value)
+
+
+def test_a_byte_order_mark_at_the_start_of_a_file_is_not_a_word(tmp_path):
+    from jkrdem import Simulation
+    from jkrdem.script import ScriptRunner
+    script = tmp_path / "in.bom"
+    script.write_bytes(b"\xef\xbb\xbfvariable a equal 2\nprint 'a = ${a}'\n")
+    sim = Simulation(quiet=True)
+    runner = ScriptRunner(sim)
+    runner.run_file(str(script))
+    assert runner.variables.number("a") == 2.0

@@ -5,38 +5,13 @@ import math
 import os
 
 from ..core.errors import InputError, unknown
-from ..script.lexer import refuse_nul
+from ..script.lexer import split_words, strip_comment
 
 
 def split_line(line: str) -> list[str]:
-    """Words of one command line: ``#`` starts a comment outside quotes; quotes group words."""
-    refuse_nul(line)
-    words: list[str] = []
-    cur: list[str] = []
-    quote = None
-    in_word = False
-    for ch in line:
-        if quote:
-            if ch == quote:
-                quote = None
-            else:
-                cur.append(ch)
-        elif ch == "#":
-            break
-        elif ch in "\"'":
-            quote, in_word = ch, True
-        elif ch.isspace():
-            if in_word:
-                words.append("".join(cur))
-                cur, in_word = [], False
-        else:
-            cur.append(ch)
-            in_word = True
-    if quote:
-        raise InputError(f"unterminated {quote} quote in: {line.strip()}", token=quote)
-    if in_word:
-        words.append("".join(cur))
-    return words
+    """Words of one command line, as the script front end splits them: ``#`` starts a comment
+    outside quotes, a word that starts with a quote runs to the matching quote."""
+    return split_words(strip_comment(line))
 
 
 def number(tok: str, what: str) -> float:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..contact.model import parse_model
 from ..core.errors import InputError, unknown
+from ..core.materials import canonical_name
 from ..integrate.fixes import Gravity, MoveLinear, NVESphere
 from ..walls.primitive import CYLINDERS, PLANES, CylinderWall, PlaneWall
 from .args import choice, expect, integer, number
@@ -22,6 +23,7 @@ def fix_property_global(runner, fix_id, group, args):
     if len(args) < 3:
         expect(args, 3, usage)
     name, kind, values = args[0], args[1], args[2:]
+    _refuse_second_definition(runner, fix_id, name)
     kind = PROPERTY_KINDS.get(kind) or choice(kind, ("peratomtype", "peratomtypepair", "scalar"),
                                               "property/global style")
     if kind == "peratomtypepair":
@@ -33,7 +35,27 @@ def fix_property_global(runner, fix_id, group, args):
     else:
         values = [number(v, f"a value of {name}") for v in values]
     runner.sim.set_property(name, kind, values)
-    runner.property_fixes[fix_id] = name
+    runner.property_fixes[fix_id] = _canonical_or_same(name)
+
+
+def _canonical_or_same(name: str) -> str:
+    try:
+        return canonical_name(name)
+    except InputError:
+        return name          # set_property refuses it with its own "did you mean"
+
+
+def _refuse_second_definition(runner, fix_id: str, name: str) -> None:
+    """As LIGGGHTS: a property is registered by one fix; a second fix (another ID) for the
+    same property, or for an alias of it, is an error rather than "the last one wins"."""
+    canonical = _canonical_or_same(name)
+    for other_id, other in runner.property_fixes.items():
+        if other == canonical and other_id != fix_id:
+            also = "" if name == canonical else f" (the name '{name}' is another name of it)"
+            raise InputError(f"fix {other_id} already sets the material property "
+                             f"'{canonical}'{also}; a property is set by one fix: change that "
+                             f"fix (same ID '{other_id}' replaces it) or 'unfix {other_id}' first",
+                             token=name)
 
 
 def fix_nve_sphere(runner, fix_id, group, args):

@@ -67,10 +67,16 @@ class CommandRunner:
             self.sim.log(text)
 
     def execute(self, line: str, location: SourceLocation | None = None) -> None:
+        """One command line (no variables, no script commands: those are the script
+        front end's, :class:`jkrdem.script.ScriptRunner`)."""
         try:
             words = split_line(line)
         except JkrdemError as err:
             raise err.located(location) from None
+        self.execute_words(words, location)
+
+    def execute_words(self, words: list[str], location: SourceLocation | None = None) -> None:
+        """A command already split into words (the script front end splits once)."""
         if not words:
             return
         name, args = words[0], words[1:]

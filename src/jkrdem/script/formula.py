@@ -40,6 +40,11 @@ _TOKEN = re.compile(r"""
 
 Resolver = Callable[[str], "float | np.ndarray"]
 
+# The parser and the evaluator recurse; these keep them far from Python's recursion limit
+# (a formula of 3000 parentheses was a RecursionError) with room for chains of variables.
+_MAX_NESTING = 64          # parentheses, signs and function calls inside each other
+_MAX_TREE_DEPTH = 256      # operations that wait on each other (a + b + c ... is one per term)
+
 
 class Formula:
     """A parsed formula; :meth:`evaluate` may be called many times (equal variables re-evaluate
@@ -50,11 +55,15 @@ class Formula:
         self.boolean = boolean
         self._tokens = _tokenize(text)
         self._pos = 0
+        self._nesting = 0
         self.tree = self._level(0)
         kind, value, at = self._tokens[self._pos]
         if kind != "end":
             self._fail(f"unexpected '{value}'", at)
         del self._tokens
+        if _tree_depth(self.tree) > _MAX_TREE_DEPTH:
+            raise InputError(f"formula '{_shorten(text)}' chains more than {_MAX_TREE_DEPTH} "
+                             "operations; split it over several variables", token=_shorten(text))
 
     # -- parsing ------------------------------------------------------------------------
     def _fail(self, what: str, at: int):
@@ -80,11 +89,21 @@ class Formula:
             self._take()
             left = ("bin", value, left, self._level(k + 1))
 
+    def _nest(self, at: int) -> None:
+        self._nesting += 1
+        if self._nesting > _MAX_NESTING:
+            raise InputError(f"formula '{_shorten(self.text)}' nests parentheses, signs or "
+                             f"functions more than {_MAX_NESTING} deep (at character {at + 1})",
+                             token=_shorten(self.text))
+
     def _unary(self):
-        kind, value, _ = self._peek()
+        kind, value, at = self._peek()
         if kind == "op" and value in ("-", "+", "!"):
             self._take()
-            return ("un", value, self._unary())
+            self._nest(at)
+            operand = self._unary()
+            self._nesting -= 1
+            return ("un", value, operand)
         return self._primary()
 
     def _primary(self):
@@ -92,8 +111,10 @@ class Formula:
         if kind == "num":
             return ("num", float(value))
         if kind == "op" and value == "(":
+            self._nest(at)
             inner = self._level(0)
             self._close(at)
+            self._nesting -= 1
             return inner
         if kind == "name":
             nkind, nvalue, _ = self._peek()
@@ -118,11 +139,13 @@ class Formula:
             raise InputError(f"bad formula '{self.text}': unknown function '{name}()'",
                              token=name, allowed=sorted(FUNCTIONS), suggestion=hint)
         _, _, open_at = self._take()
+        self._nest(open_at)
         args = [self._level(0)]
         while self._peek()[:2] == ("op", ","):
             self._take()
             args.append(self._level(0))
         self._close(open_at)
+        self._nesting -= 1
         if len(args) != FUNCTIONS[name]:
             want = FUNCTIONS[name]
             self._fail(f"{name}() takes {want} argument{'s' * (want != 1)}, got {len(args)}", at)
@@ -132,7 +155,13 @@ class Formula:
     def evaluate(self, resolve: Resolver, *, array: bool = False):
         """The value: a float (an ``np.ndarray`` when ``array`` and names give per-particle
         arrays); a Boolean formula may also give a string."""
-        return _Evaluator(self.text, resolve, array).value(self.tree)
+        try:
+            return _Evaluator(self.text, resolve, array).value(self.tree)
+        except RecursionError:
+            # long formulas inside long chains of variables; each alone is within the limits
+            raise InputError(f"formula '{_shorten(self.text)}' is reached through too many "
+                             "nested variables and operations to evaluate; evaluate parts of "
+                             "it into immediate values $(...)", token=_shorten(self.text)) from None
 
     def names(self) -> list[str]:
         """Every name the formula looks up (not constants or functions)."""
@@ -151,6 +180,24 @@ class Formula:
                     walk(a)
         walk(self.tree)
         return out
+
+
+def _shorten(text: str) -> str:
+    return text if len(text) <= 60 else text[:40] + " ... " + text[-15:]
+
+
+def _tree_depth(tree) -> int:
+    deepest, stack = 0, [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        if node[0] == "un":
+            stack.append((node[2], depth + 1))
+        elif node[0] == "bin":
+            stack += [(node[2], depth + 1), (node[3], depth + 1)]
+        elif node[0] == "call":
+            stack += [(a, depth + 1) for a in node[2]]
+    return deepest
 
 
 def _tokenize(text: str) -> list[tuple[str, str, int]]:

@@ -18,6 +18,12 @@ from dataclasses import dataclass
 from ..core.errors import InputError
 
 TRIPLE = '"""'
+# LAMMPS separates words with ASCII white space only; Python's str.isspace() would also split
+# at a non-breaking space pasted from a web page or a word processor.
+_BLANKS = frozenset(" \t\r\n\f\v")
+_UNICODE_SPACE_NAMES = {"\u00a0": "non-breaking space", "\u202f": "narrow non-breaking space",
+                        "\u200b": "zero-width space", "\ufeff": "zero-width no-break space (BOM)",
+                        "\u3000": "ideographic space", "\u2007": "figure space"}
 _QUOTE_NAMES = {"'": "single quote (')", '"': 'double quote (")', TRIPLE: 'triple quote (""")'}
 
 
@@ -92,7 +98,7 @@ def split_words(text: str) -> list[str]:
     words: list[str] = []
     i, n = 0, len(text)
     while True:
-        while i < n and text[i].isspace():
+        while i < n and text[i] in _BLANKS:
             i += 1
         if i >= n:
             return words
@@ -100,15 +106,27 @@ def split_words(text: str) -> list[str]:
             quote = TRIPLE if text.startswith(TRIPLE, i) else text[i]
             end = quoted_span(text, i)
             words.append(text[i + len(quote):end - len(quote)])
-            if end < n and not text[end].isspace():
+            if end < n and text[end] not in _BLANKS:
                 raise InputError(f"a closing {_QUOTE_NAMES[quote]} must be followed by a space: "
                                  f"{text[i:].strip()}", token=text[i:end + 1])
             i = end
         else:
             start = i
-            while i < n and not text[i].isspace():
+            while i < n and text[i] not in _BLANKS:
+                _refuse_odd_space(text, i)
                 i += 1
             words.append(text[start:i])
+
+
+def _refuse_odd_space(text: str, i: int) -> None:
+    ch = text[i]
+    if ch.isascii() or not (ch.isspace() or ch in _UNICODE_SPACE_NAMES):
+        return
+    what = _UNICODE_SPACE_NAMES.get(ch, "white-space character")
+    raise InputError(f"a {what} (U+{ord(ch):04X}) at character {i + 1} of the line: "
+                     f"{text[:i].strip()!r} ...; words are separated by spaces and tabs only "
+                     "(it often comes from copying a script out of a web page): type a plain "
+                     "space there", token=f"U+{ord(ch):04X}")
 
 
 def refuse_nul(text: str) -> None:

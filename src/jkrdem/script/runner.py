@@ -144,7 +144,7 @@ class ScriptRunner:
                 handler(self, words[1:], location)
             elif name in self.commands_table():
                 self._check_target(words)
-                self.commands.execute(text, location)
+                self.commands.execute_words(words, location)
             else:
                 err = unknown("command", name, set(self.commands_table()) | set(SCRIPT_COMMANDS))
                 err.command = ""          # the message names it already
@@ -276,7 +276,8 @@ def _find_label(lines: list[LogicalLine], label: str) -> int | None:
 
 def _read(path: str, what: str = "input script") -> str:
     try:
-        with open(path, encoding="utf-8", errors="replace") as f:
+        # utf-8-sig: editors on Windows start files with a byte-order mark, which is no word
+        with open(path, encoding="utf-8-sig", errors="replace") as f:
             return f.read()
     except OSError as exc:
         raise InputError(f"cannot open {what} '{path}': {exc.strerror or exc}", token=path) \

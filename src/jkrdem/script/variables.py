@@ -44,7 +44,9 @@ _PER_ATOM = ("id", "type", "mass", "radius", "x", "y", "z", "vx", "vy", "vz", "f
 _FALLBACK_THERMO = ("step", "atoms", "time", "dt")
 _IMMEDIATE_FORMAT = re.compile(r"^%[0-9 ]*\.[0-9]+[efgEFG]$")
 _NAME = re.compile(r"^[A-Za-z0-9_]+$")
-_MAX_DEPTH = 32
+# Chains of variables are ordinary in parameter studies; the limit only keeps Python's own
+# recursion (several frames per level) clear of the interpreter's limit.
+_MAX_NESTING = 100
 
 
 @dataclass
@@ -67,7 +69,7 @@ class Variables:
     def __init__(self, sim=None, command_line: dict[str, list[str]] | None = None):
         self.sim = sim
         self._vars: dict[str, Variable] = {}
-        self._depth = 0
+        self._evaluating: list[str] = []     # the chain of variables now being evaluated
         self._kept_notes: set[str] = set()
         self.notes: list[str] = []     # said once each (the script runner logs them)
         for name, values in (command_line or {}).items():
@@ -225,10 +227,7 @@ class Variables:
         if var.style == "atom":
             raise InputError(f"atom-style variable '{name}' has one value per particle; it "
                              "cannot be used where one number is needed", token=name)
-        if self._depth > _MAX_DEPTH:
-            raise InputError(f"variable '{name}' refers to itself (directly or through others)",
-                             token=name)
-        self._depth += 1
+        self._enter(name)
         try:
             if var.style == "equal":
                 return float(var._formula.evaluate(self._resolve_scalar))
@@ -239,7 +238,19 @@ class Variables:
                 raise InputError(f"variable '{name}' ({var.style}) is '{text}', which is not a "
                                  "number", token=name) from None
         finally:
-            self._depth -= 1
+            self._evaluating.pop()
+
+    def _enter(self, name: str) -> None:
+        if name in self._evaluating:
+            cycle = self._evaluating[self._evaluating.index(name):] + [name]
+            raise InputError(f"variable '{name}' refers to itself: " + " -> ".join(cycle),
+                             token=name)
+        if len(self._evaluating) >= _MAX_NESTING:
+            raise InputError(f"variable '{name}' is reached through more than {_MAX_NESTING} "
+                             "nested variables (" + " -> ".join(self._evaluating[:3]) + " -> ...); "
+                             "evaluate part of the chain into an immediate value $(...)",
+                             token=name)
+        self._evaluating.append(name)
 
     def evaluate(self, text: str) -> float:
         """An equal-style formula, now (``$(...)``; ``v_name`` for variables)."""
@@ -337,13 +348,11 @@ class Variables:
             return self._per_atom(word).copy()
         if word.startswith("v_") and word[2:] in self._vars \
                 and self._vars[word[2:]].style == "atom":
-            if self._depth > _MAX_DEPTH:
-                raise InputError(f"variable '{word[2:]}' refers to itself", token=word)
-            self._depth += 1
+            self._enter(word[2:])
             try:
                 return self._vars[word[2:]]._formula.evaluate(self._resolve_atom, array=True)
             finally:
-                self._depth -= 1
+                self._evaluating.pop()
         if word.startswith("c_"):
             from ..compute.base import check_peratom, column, get_compute, parse_reference
             ref = parse_reference(word)
