@@ -8,6 +8,8 @@ from ..core.materials import canonical_name
 from ..integrate.fixes import Gravity, MoveLinear, NVESphere
 from ..walls.primitive import CYLINDERS, PLANES, CylinderWall, PlaneWall
 from .args import choice, expect, integer, number
+from .averages import AVERAGE_FIX_STYLES
+from .constraints import CONSTRAINT_FIX_STYLES
 from .insert import INSERT_FIX_STYLES
 from .mesh import MESH_FIX_STYLES, wall_gran_mesh
 from .monitors import MONITOR_FIX_STYLES
@@ -147,6 +149,8 @@ FIX_STYLES = {
 FIX_STYLES.update(INSERT_FIX_STYLES)
 FIX_STYLES.update(MESH_FIX_STYLES)
 FIX_STYLES.update(MONITOR_FIX_STYLES)
+FIX_STYLES.update(AVERAGE_FIX_STYLES)
+FIX_STYLES.update(CONSTRAINT_FIX_STYLES)
 
 
 def cmd_fix(runner, args):

@@ -152,3 +152,7 @@ def cmd_velocity(runner, args):
                          token=style, allowed=["set", "zero"], suggestion="")
     else:
         raise unknown("velocity style", style, ("set", "zero"))
+
+
+def cmd_delete_atoms(runner, args):
+    raise InputError("delete_atoms is not available yet in this version", token="delete_atoms")

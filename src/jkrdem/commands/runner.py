@@ -27,6 +27,7 @@ COMMANDS = {
     "group": particles.cmd_group,
     "set": particles.cmd_set,
     "velocity": particles.cmd_velocity,
+    "delete_atoms": particles.cmd_delete_atoms,
     "fix": fixes.cmd_fix,
     "unfix": fixes.cmd_unfix,
     "pair_style": pair.cmd_pair_style,
