@@ -78,3 +78,95 @@ def test_duration_text():
     from jkrdem.report import _duration
     assert _duration(42.4) == "42 s" and _duration(125) == "2 min 05 s"
     assert _duration(7322) == "2 h 02 min"
+
+
+SCRIPT = """\
+units si
+region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
+create_box 1 box
+fix m1 all property/global youngsModulus peratomtype 5e6
+fix m2 all property/global poissonsRatio peratomtype 0.25
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep 1e-7
+create_atoms 1 single 0 0 0 units box
+set atom 1 diameter 0.002 density 2500
+fix nve all nve/sphere
+run 40
+run 160
+"""
+
+
+def _script_sim():
+    sim = jkrdem.Simulation(quiet=False)
+    from jkrdem.script import ScriptRunner
+    return sim, ScriptRunner(sim, thermo=False)
+
+
+def test_batch_log_gives_the_whole_scripts_share_and_time_left(monkeypatch):
+    from jkrdem import report
+    monkeypatch.setattr(report, "PROGRESS_AFTER_S", 0.0)
+    sim, runner = _script_sim()
+    runner.run_text(SCRIPT, "in.progress")
+    lines = [m for m in sim.messages if m.startswith("progress:")]
+    assert len(lines) == 9 + 9
+    assert lines[0].startswith("progress: step 4 (10% of this run of 40), ")
+    assert lines[0].endswith(" left") and "; script 2% of 200 steps, " in lines[0]
+    # the second run's first tenth: 40 + 16 of 200 steps
+    assert "; script 28% of 200 steps, " in lines[9]
+    assert sim.script_progress is None          # closed with the script
+
+
+def test_a_script_of_short_runs_logs_each_tenth_of_the_script(monkeypatch):
+    from jkrdem import report
+    monkeypatch.setattr(report, "PROGRESS_AFTER_S", 1e9)          # no run is long
+    monkeypatch.setattr(report, "SCRIPT_PROGRESS_AFTER_S", 0.0)
+    sim, runner = _script_sim()
+    runs = "run 10\n" * 20
+    runner.run_text(SCRIPT.replace("run 40\nrun 160\n", runs), "in.short")
+    lines = [m for m in sim.messages if m.startswith("progress:")]
+    # runs of 10 steps: a line each time the script passes another tenth (never at the end
+    # of a run, where the run summary follows), 10 % to 90 %
+    shares = [line.split("; script ")[1].split("%")[0] for line in lines]
+    assert shares == [str(10 * k) for k in range(1, 10)]
+    assert all("of 200 steps" in line for line in lines)
+
+
+def test_on_a_terminal_one_bar_spans_every_run_of_the_script(monkeypatch):
+    import sys
+
+    import rich.progress
+    made = []
+
+    class Counted(rich.progress.Progress):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            made.append(self)
+
+    monkeypatch.setattr(rich.progress, "Progress", Counted)
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: True)
+    sim, runner = _script_sim()
+    runner.run_text(SCRIPT, "in.bar")
+    assert len(made) == 1
+    task = made[0].tasks[0]
+    assert task.total == 200 and task.completed == 200 and made[0].live.is_started is False
+
+
+def test_a_script_of_unknown_length_keeps_the_per_run_bar(monkeypatch):
+    import sys
+
+    import rich.progress
+    made = []
+
+    class Counted(rich.progress.Progress):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            made.append(self)
+
+    monkeypatch.setattr(rich.progress, "Progress", Counted)
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: True)
+    sim, runner = _script_sim()
+    runner.run_text(SCRIPT.replace("run 160", "variable n equal 160\nrun ${n}"), "in.bars")
+    assert len(made) == 2 and [t.total for p in made for t in p.tasks] == [40, 160]

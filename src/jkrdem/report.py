@@ -58,13 +58,82 @@ def run_with_progress(sim, steps: int) -> None:
                 last = now
 
 
-PROGRESS_AFTER_S = 2.0     # a run shorter than this says nothing in a batch log
+class ScriptProgress:
+    """A whole script's progress, when its run lengths are known from its text
+    (:func:`jkrdem.script.steps.script_steps`): the runs report their steps here, the ETA comes
+    from the steps per second of the runs so far. On a terminal one bar spans every run of
+    the script (started at the first run, closed by :meth:`close` when the script ends)."""
+
+    def __init__(self, total: int):
+        self.total = int(total)
+        self.done = 0
+        self.seconds = 0.0           # spent in runs (set-up between runs is not counted)
+        self._bar = None
+        self._task = None
+        self._logged_tenth = 0
+
+    def fraction(self, extra: int = 0) -> float:
+        return min(1.0, (self.done + extra) / max(self.total, 1))
+
+    def left(self, extra: int = 0, extra_seconds: float = 0.0) -> float:
+        done, seconds = self.done + extra, self.seconds + extra_seconds
+        return max(self.total - done, 0) * seconds / done if done else float("nan")
+
+    def text(self, extra: int = 0, extra_seconds: float = 0.0) -> str:
+        return (f"script {100 * self.fraction(extra):.0f}% of {self.total} steps, "
+                f"{_duration(self.left(extra, extra_seconds))} left")
+
+    def finish_run(self, steps: int, seconds: float) -> None:
+        self.done += steps
+        self.seconds += seconds
+
+    def bar(self):
+        if self._bar is None:
+            from rich.progress import (BarColumn, Progress, TaskProgressColumn, TextColumn,
+                                       TimeRemainingColumn)
+            columns = (TextColumn("script: step {task.fields[step]}"), BarColumn(),
+                       TaskProgressColumn(), TextColumn("{task.fields[rate]} steps/s"),
+                       TextColumn("t = {task.fields[t]}"), TimeRemainingColumn())
+            from rich.console import Console
+            # soft_wrap: the thermo and summary lines printed between runs stay whole lines
+            self._bar = Progress(*columns, transient=False, console=Console(soft_wrap=True))
+            self._bar.start()
+            self._task = self._bar.add_task("script", total=self.total, step=0, rate="-",
+                                            t="0")
+        return self._bar, self._task
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.stop()
+            self._bar = None
 
 
-def run_with_progress_lines(sim, steps: int) -> None:
+def run_in_script_bar(sim, steps: int, script: ScriptProgress) -> None:
+    """A run on a terminal inside a script whose length is known: the script's one bar."""
+    bar, task = script.bar()
+    start = last = time.perf_counter()
+    done = 0
+    while done < steps:
+        sim._advance()
+        done += 1
+        now = time.perf_counter()
+        if now - last > 0.2 or done == steps:
+            rate = (script.done + done) / max(script.seconds + now - start, 1e-12)
+            bar.update(task, completed=min(script.done + done, script.total), step=sim.step,
+                       rate=f"{rate:.0f}", t=f"{sim.time:.4g}")
+            last = now
+
+
+PROGRESS_AFTER_S = 2.0           # a run shorter than this says nothing in a batch log
+SCRIPT_PROGRESS_AFTER_S = 2.0    # nor a script whose runs have taken less time so far
+
+
+def run_with_progress_lines(sim, steps: int, script: ScriptProgress | None = None) -> None:
     """Progress without a terminal (a batch job's log): the run in tenths, and after each
     tenth, once the run has lasted ``PROGRESS_AFTER_S``, one line with steps/s and the time
-    left. The step loop itself is the plain one (no per-step work added)."""
+    left; with a whole script's progress also the script's share and time left, and a line
+    each time the script passes another tenth (a script of many short runs). The step loop
+    itself is the plain one (no per-step work added)."""
     start = time.perf_counter()
     done = 0
     for tenth in range(1, 11):
@@ -73,13 +142,27 @@ def run_with_progress_lines(sim, steps: int) -> None:
             sim._advance()
         done = target
         elapsed = time.perf_counter() - start
-        if done < steps and elapsed >= PROGRESS_AFTER_S:
-            rate = done / elapsed
-            sim.log(f"progress: step {sim.step} ({100 * done // steps}% of this run of "
-                    f"{steps}), {rate:.4g} steps/s, {_duration((steps - done) / rate)} left")
+        run_line = done < steps and elapsed >= PROGRESS_AFTER_S
+        script_line = False
+        if (script is not None and done < steps
+                and script.seconds + elapsed >= SCRIPT_PROGRESS_AFTER_S):
+            reached = int(10 * script.fraction(done))
+            if reached > script._logged_tenth and script.fraction(done) < 1.0:
+                script._logged_tenth = reached
+                script_line = True
+        if not (run_line or script_line):
+            continue
+        rate = done / max(elapsed, 1e-12)
+        text = (f"progress: step {sim.step} ({100 * done // steps}% of this run of {steps}), "
+                f"{rate:.4g} steps/s, {_duration((steps - done) / rate)} left")
+        if script is not None:
+            text += "; " + script.text(done, elapsed)
+        sim.log(text)
 
 
 def _duration(seconds: float) -> str:
+    if not np.isfinite(seconds):
+        return "? s"
     seconds = int(round(seconds))
     if seconds < 60:
         return f"{seconds} s"

@@ -84,6 +84,7 @@ class Simulation:
         self.variables = None
         self.check_mode = False      # ``jkrdem check``: runs validate and set up, nothing more
         self.log_stream = None       # a text file that receives every log line (log.jkrdem)
+        self.script_progress = None  # report.ScriptProgress while a script of known length runs
         self._resume = None          # what the forces were computed for (see _can_resume)
         # fix state read from a restart, handed to a fix declared again with the same ID and style
         self._restart_fix_state: dict[str, tuple[str, dict]] = {}
@@ -481,13 +482,18 @@ class Simulation:
             self._run_end = self.step + steps
             if steps:
                 show = (not self.quiet and sys.stdout.isatty()) if progress is None else progress
-                if show:
+                script = self.script_progress
+                if show and script is not None:
+                    report.run_in_script_bar(self, steps, script)
+                elif show:
                     report.run_with_progress(self, steps)
                 elif progress is None and not self.quiet:
-                    report.run_with_progress_lines(self, steps)    # a batch job's log
+                    report.run_with_progress_lines(self, steps, script)   # a batch job's log
                 else:
                     for _ in range(steps):
                         self._advance()
+                if script is not None:
+                    script.finish_run(steps, time.perf_counter() - start)
                 self.bad_hint = None
                 self._check_state()      # the last kick has not been checked by a drift
                 report.end_of_run_checks(self)

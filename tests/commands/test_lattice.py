@@ -62,3 +62,15 @@ def test_fix_move_linear_prescribes_the_motion():
     assert x[0] == pytest.approx(0.05) and x[2] == 0.0 and v[0] == 0.5
     assert x[1] == 0.0                      # NULL: free, but no integrator acts on it here
     assert any(m.startswith("Loop time of") for m in sim.messages)
+
+
+def test_units_notes_say_what_lammps_would_do_and_only_where_lengths_are_read():
+    # issue 12: "jkrdem has no lattice" was printed under 'lattice sc' (the main example)
+    sim = _sim("region box block 0 0.01 0 0.01 0 0.01 units box", "create_box 1 box",
+               "lattice sc 0.002", "create_atoms 1 box")
+    assert not [m for m in sim.messages if "lattice spacings" in m or "no lattice" in m]
+    sim.command("region r block 0 0.004 0 0.004 0 0.004")
+    notes = [m for m in sim.messages if m.startswith("note: 'region' with no 'units box'")]
+    assert len(notes) == 1 and "spacings of the lattice (a = 0.002)" in notes[0]
+    bare = _sim("region box block 0 0.01 0 0.01 0 0.01")
+    assert any("with no 'lattice' defined, refuse them" in m for m in bare.messages)

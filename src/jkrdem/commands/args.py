@@ -93,15 +93,23 @@ def keyword_pairs(args: list[str], allowed, what: str) -> list[tuple[str, str]]:
     return pairs
 
 
-def options(runner, command: str, opts: list[str], allowed) -> dict[str, str]:
-    """Trailing ``key value`` options. ``units box|lattice`` is checked here: jkrdem has no
-    lattice, so both mean box units; without ``units box`` LAMMPS would use lattice units, which
-    is said once per command."""
+def options(runner, command: str, opts: list[str], allowed, lengths: bool = True) -> dict[str, str]:
+    """Trailing ``key value`` options. ``units box|lattice`` is checked here. jkrdem reads the
+    lengths a command gives in box units; LAMMPS reads them in lattice spacings unless
+    ``units box`` is given, which is said once per command. ``lengths=False``: the command
+    gives no lengths here (``create_atoms T box``), so the units change nothing."""
     given = dict(keyword_pairs(opts, allowed, f"{command} keyword"))
     if "units" in allowed:
         units = choice(given.get("units", "box"), ("box", "lattice"), f"{command} units")
-        if "units" not in given or units == "lattice":
+        if lengths and ("units" not in given or units == "lattice"):
             why = "'units lattice'" if "units" in given else "no 'units box'"
-            runner.note(f"{command}-units", f"note: '{command}' with {why}: LAMMPS would use "
-                        "lattice units; jkrdem has no lattice and reads the values in box units")
+            lattice = getattr(runner, "lattice", None)
+            if lattice is None:
+                lammps = ("LAMMPS would read its lengths in lattice spacings and, with no "
+                          "'lattice' defined, refuse them")
+            else:
+                lammps = ("LAMMPS would read its lengths in spacings of the lattice "
+                          f"(a = {lattice.spacing:g})")
+            runner.note(f"{command}-units", f"note: '{command}' with {why}: {lammps}; jkrdem "
+                        "reads them in box units (add 'units box' to say so)")
     return given

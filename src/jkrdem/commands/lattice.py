@@ -90,7 +90,7 @@ def create_on_lattice(runner, args) -> None:
         points = lattice.points(lo, hi)
         points = points[region.contains(points)]
         rest = args[3:]
-    options(runner, "create_atoms", rest, ("units",))
+    options(runner, "create_atoms", rest, ("units",), lengths=False)
     from .particles import DEFAULT_DENSITY, DEFAULT_DIAMETER
     if len(points):
         sim.add_particles(points, 0.5 * DEFAULT_DIAMETER, DEFAULT_DENSITY, type=t)

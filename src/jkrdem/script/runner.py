@@ -24,7 +24,9 @@ from ..core.errors import InputError, JkrdemError, SourceLocation, unknown
 from ..io.atomic import append_bytes, atomic_write
 from ..io.confine import policy_of, write_error
 from ..io.logfile import LogFile
+from ..report import ScriptProgress
 from .lexer import LogicalLine, first_word, logical_lines, split_words, strip_comment
+from .steps import script_steps
 from .variables import Variables
 
 _MAX_NESTING = 16
@@ -104,12 +106,27 @@ class ScriptRunner:
 
     def _run(self, name: str, text: str) -> None:
         self._frames = [_Frame(name, logical_lines(text))]
+        progress = self._script_progress(name, text)
         try:
             self._drive(0)
         except Quit as q:
             self.quit_status = q.status
         finally:
             self._frames = []
+            if progress is not None:
+                progress.close()
+                self.sim.script_progress = None
+
+    def _script_progress(self, name: str | None, text: str):
+        """A whole-script progress (one bar, the script's ETA) for a script or text whose run
+        lengths its text decides; single API commands (no name) and check mode get none."""
+        if name is None or self.check or self.sim.script_progress is not None:
+            return None
+        total = script_steps(text)
+        if not total:
+            return None
+        self.sim.script_progress = ScriptProgress(total)
+        return self.sim.script_progress
 
     def _drive(self, base: int) -> None:
         """Run lines until the frame stack is back to ``base`` frames."""
