@@ -40,3 +40,20 @@ def test_mesh_examples_have_their_parts(example):
                  for w in line.split() if w.endswith(".stl")]:
         assert (d / mesh).exists(), mesh
     assert "custom/vtk" in text and ("mesh/vtk" in text or "mesh/stl" in text)
+
+
+def test_the_readme_parameter_study_finds_the_jkr_pull_off_force(tmp_path):
+    """examples/pulloff/study.py, the README's Python example: for each surface energy the
+    largest tension equals F_c = 1.5 pi w R*. The force is read every 100 steps of a pull of
+    27000; near its maximum the JKR curve is flat, so the sampled peak is within 1e-3."""
+    import subprocess
+    import sys
+    study = EXAMPLES / "pulloff" / "study.py"
+    out = subprocess.run([sys.executable, str(study)], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=600)
+    assert out.returncode == 0, out.stderr
+    rows = [line.split() for line in out.stdout.splitlines()[1:]]
+    assert [float(r[0]) for r in rows] == [0.02, 0.05, 0.1]
+    for row in rows:
+        assert float(row[3]) == pytest.approx(1.0, abs=1e-3)
+    assert not list(tmp_path.iterdir())            # the API writes no log of its own
