@@ -1,7 +1,8 @@
 """Computes: ``compute ID group style args...`` → an object in ``sim.computes[ID]``.
 
-Styles: ``ke``, ``erotate/sphere`` (global scalars), ``reduce`` (global scalar/vector),
-``property/atom`` (per-atom), ``pair/gran/local`` (one row per contact). Use
+Styles: ``ke``, ``erotate/sphere`` (global scalars), ``com`` (global vector), ``reduce``
+(global scalar/vector), ``property/atom``, ``ke/atom``, ``contact/atom``, ``contact/atom/gran``
+(per-atom), ``pair/gran/local`` (one row per contact). Use
 :func:`create_compute` (the script layer's ``compute`` command does) or build the classes and
 call :func:`add_compute`.
 """
@@ -9,7 +10,10 @@ from __future__ import annotations
 
 from ..core.errors import InputError, unknown
 from .base import Compute, Reference, parse_reference
+from .com import CenterOfMass
+from .contact_atom import ContactAtom, ContactAtomGran
 from .energy import KineticEnergy, RotationalEnergy
+from .ke_atom import KineticEnergyAtom
 from .pair_local import PairGranLocal, contact_table
 from .property_atom import PropertyAtom
 from .reduce import Reduce
@@ -39,6 +43,10 @@ COMPUTE_STYLES = {
     "reduce": _reduce,
     "property/atom": lambda cid, group, args: PropertyAtom(cid, group, args),
     "pair/gran/local": lambda cid, group, args: PairGranLocal(cid, group, args),
+    "com": _no_args(CenterOfMass),
+    "ke/atom": _no_args(KineticEnergyAtom),
+    "contact/atom": lambda cid, group, args: ContactAtom(cid, group, args),
+    "contact/atom/gran": lambda cid, group, args: ContactAtomGran(cid, group, args),
 }
 
 
@@ -67,5 +75,6 @@ def remove_compute(sim, cid: str) -> None:
 
 
 __all__ = ["Compute", "Reference", "parse_reference", "KineticEnergy", "RotationalEnergy",
-           "Reduce", "PropertyAtom", "PairGranLocal", "contact_table", "COMPUTE_STYLES",
+           "Reduce", "PropertyAtom", "PairGranLocal", "contact_table", "CenterOfMass",
+           "KineticEnergyAtom", "ContactAtom", "ContactAtomGran", "COMPUTE_STYLES",
            "create_compute", "add_compute", "remove_compute"]

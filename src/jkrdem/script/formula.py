@@ -8,7 +8,8 @@ A small recursive-descent parser (no ``eval``) with the LAMMPS rules:
   ``|| |^`` < ``&&`` < ``== !=`` < ``< <= > >=`` < ``+ -`` < ``* / %`` < ``^`` < unary ``- !``;
   so, as in LAMMPS, ``-2^2`` is 4 and ``2^3^2`` is 64; comparisons and logic give 1 or 0;
 * functions ``sqrt exp ln log`` (base 10) ``abs sin cos tan asin acos atan atan2 floor ceil round
-  min max``;
+  min max``; the LAMMPS group functions ``count mass xcm vcm fcm bound ke gyration`` with word
+  arguments (:mod:`.group_functions`), handed to the resolver as their text ``xcm(all,z)``;
 * any other name (``step``, ``v_a``, ``c_ke``, ``x[3]``) is looked up by the caller's resolver.
 
 In a *Boolean* formula (the ``if`` command) a bare name that is not a function call is a string,
@@ -23,6 +24,7 @@ from typing import Callable
 import numpy as np
 
 from ..core.errors import InputError, did_you_mean
+from .group_functions import GROUP_FUNCTIONS, NOT_AVAILABLE, check_call
 
 CONSTANTS = {"PI": math.pi, "yes": 1.0, "no": 0.0, "on": 1.0, "off": 0.0, "true": 1.0,
              "false": 0.0}
@@ -134,10 +136,12 @@ class Formula:
                              f"{opened_at + 1} (found {found})", token=self.text)
 
     def _call(self, name: str, at: int):
+        if name in GROUP_FUNCTIONS or name in NOT_AVAILABLE:
+            return ("name", check_call(name, self._words(name)))
         if name not in FUNCTIONS:
-            hint = did_you_mean(name, FUNCTIONS)
+            known = sorted(FUNCTIONS) + sorted(GROUP_FUNCTIONS)
             raise InputError(f"bad formula '{self.text}': unknown function '{name}()'",
-                             token=name, allowed=sorted(FUNCTIONS), suggestion=hint)
+                             token=name, allowed=known, suggestion=did_you_mean(name, known))
         _, _, open_at = self._take()
         self._nest(open_at)
         args = [self._level(0)]
@@ -150,6 +154,20 @@ class Formula:
             want = FUNCTIONS[name]
             self._fail(f"{name}() takes {want} argument{'s' * (want != 1)}, got {len(args)}", at)
         return ("call", name, args)
+
+    def _words(self, name: str) -> list[str]:
+        """The comma-separated words of a group function's parentheses, as written."""
+        _, _, open_at = self._take()
+        while True:
+            kind, value, at = self._take()
+            if kind == "end":
+                self._pos -= 1
+                self._close(open_at)          # raises: missing ')'
+            if kind == "op" and value == "(":
+                self._fail(f"the arguments of {name}() are words (IDs, x|y|z ...), not "
+                           "formulas", at)
+            if kind == "op" and value == ")":
+                return [w.strip() for w in self.text[open_at + 1:at].split(",")]
 
     # -- evaluation -----------------------------------------------------------------------
     def evaluate(self, resolve: Resolver, *, array: bool = False):

@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..core.errors import InputError, did_you_mean, unknown
+from . import group_functions
 from .formula import CONSTANTS, Formula
 from .lexer import quoted_span
 
@@ -284,6 +285,8 @@ class Variables:
 
     # -- names in formulas -----------------------------------------------------------------
     def _resolve_scalar(self, word: str) -> float:
+        if "(" in word and group_functions.parse(word):   # handed over as 'xcm(all,z)'
+            return group_functions.evaluate(self.sim, word)
         if word.startswith("v_"):
             name = word[2:]
             if name not in self._vars:
