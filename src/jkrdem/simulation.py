@@ -787,6 +787,9 @@ class Simulation:
         """Contacts of the current list: count, mean coordination, contacts in the JKR neck."""
         s = self.state
         nl = self.neighbor
+        if not nl.describes(s):     # particles added or removed since the list was built
+            return {"contacts": 0, "coordination": 0.0, "neck_contacts": 0,
+                    "per_particle": np.zeros(s.n, dtype=np.int64)}
         per, neck = contact_counts(s.x, s.radius, nl.start, nl.j, nl.image, nl.shifts, nl.hist)
         total = int(per.sum() // 2)
         return {"contacts": total, "coordination": float(per.mean()) if s.n else 0.0,

@@ -150,3 +150,18 @@ def test_a_diameter_of_a_million_metres_in_a_centimetre_box_is_refused():
     text = error(BOX + MATERIAL + "create_atoms 1 single 0.005 0.005 0.005 units box\n"
                  "set atom 1 diameter 1e6 density 2500\nrun 10\n")
     assert "in.fuzz:13: run" in text and "wider than the box" in text and "check the units" in text
+
+
+def test_contact_counts_before_a_run_and_after_adding_particles_do_not_read_a_stale_list():
+    # found by the fuzzer: $(contacts) read a neighbour list built for fewer particles (SIGSEGV)
+    sim = Simulation(quiet=True)
+    ScriptRunner(sim).run_text(
+        BOX + MATERIAL + "create_atoms 1 single 0.005 0.005 0.005 units box\n"
+        "set atom 1 diameter 0.002 density 2500\nvariable c equal contacts\n"
+        "print 'before: $(contacts)'\ncompute pl all pair/gran/local pos id force\nrun 0\n"
+        "create_atoms 1 single 0.0065 0.005 0.005 units box\n"
+        "set atom 2 diameter 0.002 density 2500\nprint 'after: ${c}'\n", "in.stale")
+    assert sim.extract_variable("c") == 0.0
+    assert len(sim.extract_compute("pl")) == 0
+    sim.run(1)
+    assert sim.extract_variable("c") == 1.0 and len(sim.extract_compute("pl")) == 1

@@ -46,7 +46,8 @@ def contact_table(sim, group: str = "all") -> dict:
     x1 the in-box centre of id1, x2 = x1 − (vector from 2 to 1)), ordered by (id1, id2).
     Keys: id1 id2 x1 x2 v1 v2 fn ft delta contact_radius neck bond periodic."""
     s = sim.state
-    if sim.pair is None or s.n == 0 or sim.pair.kernels is None:
+    if sim.pair is None or s.n == 0 or sim.pair.kernels is None or \
+            not sim.neighbor.describes(s):
         t = {k: v.copy() for k, v in _EMPTY.items()}
     else:
         t = sim.pair.contact_table(sim)

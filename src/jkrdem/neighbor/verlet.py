@@ -67,6 +67,11 @@ class NeighborList:
     def n_pairs(self) -> int:
         return int(self.start[-1])
 
+    def describes(self, state: ParticleState) -> bool:
+        """Whether the list is one of ``state``'s rows now (none added, removed or reordered
+        since its build): kernels that read it outside a run must not read a stale one."""
+        return self._layout_built == state.layout_version and self.start.shape[0] == state.n + 1
+
     def force_rebuild(self) -> None:
         """Rebuild at the next check whatever the displacements (particle sizes changed)."""
         self._forced = True
