@@ -173,8 +173,59 @@ def wall_gran_mesh(runner, fix_id, group, model, rest):
     runner.sim.add_fix(MeshWall(fix_id, model, ids, group))
 
 
+_MASSFLOW_KEYS = ("mesh", "vec_side", "count", "point_at_outlet", "inside_out", "file", "append",
+                  "writeTime", "screen", "delete_atoms")
+
+
+def fix_massflow_mesh(runner, fix_id, group, args):
+    """``fix ID group massflow/mesh mesh MESH_ID vec_side vx vy vz [count once|multiple]
+    [point_at_outlet px py pz] [inside_out] [file F | append F] [writeTime] [screen yes|no]
+    [delete_atoms no]`` (walls/massflow.py)."""
+    from ..io.confine import policy_of
+    from ..walls.massflow import MassflowMesh
+    usage = "massflow/mesh mesh MESH_ID vec_side vx vy vz [count once|multiple] ..."
+    kw: dict = {}
+    mesh_fix = None
+    i = 0
+    while i < len(args):
+        key = choice(args[i], _MASSFLOW_KEYS, "massflow/mesh keyword")
+        if key in ("inside_out", "writeTime"):
+            kw["inside_out" if key == "inside_out" else "write_time"] = True
+            i += 1
+            continue
+        if key in ("vec_side", "point_at_outlet"):
+            kw[key] = _vector(args, i + 1, key)
+            i += 4
+            continue
+        expect(args[i:i + 2], 2, f"{key} value ({usage})")
+        value = args[i + 1]
+        if key == "mesh":
+            mesh_fix = _mesh_fix(runner.sim, value, f"massflow/mesh {fix_id}")
+        elif key == "count":
+            kw["once"] = choice(value, ("once", "multiple"), "massflow/mesh count") == "once"
+        elif key in ("file", "append"):
+            if "file" in kw:
+                raise InputError("massflow/mesh takes one of 'file' and 'append'", token=key)
+            policy = policy_of(runner.sim)
+            (policy.check if runner.sim.check_mode else policy.prepare)(
+                value, "massflow/mesh file")
+            kw["file"], kw["append"] = value, key == "append"
+        elif key == "screen":
+            kw["screen"] = choice(value, ("yes", "no"), "massflow/mesh screen") == "yes"
+        elif choice(value, ("yes", "no"), "massflow/mesh delete_atoms") == "yes":
+            raise InputError("massflow/mesh delete_atoms yes is not available in this version "
+                             "(jkrdem cannot remove particles during a run); use delete_atoms "
+                             "no", token=value, allowed=["no"], suggestion="")
+        i += 2
+    if mesh_fix is None:
+        raise InputError(f"massflow/mesh needs 'mesh MESH_ID' ({usage})",
+                         token=args[0] if args else "massflow/mesh")
+    runner.sim.add_fix(MassflowMesh(fix_id, mesh_fix, group, **kw))
+
+
 MESH_FIX_STYLES = {
     "mesh/surface": fix_mesh_surface,
     "mesh/surface/stress": fix_mesh_surface_stress,
     "move/mesh": fix_move_mesh,
+    "massflow/mesh": fix_massflow_mesh,
 }

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ..core.errors import InputError, unknown
-from ..core.region import Block, Cylinder, Sphere
+from ..core.region import Block, Cylinder, Motion, Sphere, moving
 from .args import choice, expect, integer, keyword_pairs, number, options, yes_no
 
 ATOM_STYLES = ("granular", "sphere")
@@ -209,7 +209,13 @@ def _coord(tok: str, what: str) -> float:
 
 
 def cmd_region(runner, args):
-    expect(args, (2, None), "region ID block|sphere|cylinder args ... [units box]")
+    """``region ID block|sphere|cylinder args ... [units box] [move v_x v_y v_z]
+    [rotate v_theta Px Py Pz Rx Ry Rz]`` (LAMMPS): ``move`` displaces the region by three
+    equal-style variables (``NULL`` for none, distance units), ``rotate`` turns it by an
+    equal-style variable (radians) about the axis through P along R, rotation first, both
+    evaluated each step the region is used."""
+    expect(args, (2, None), "region ID block|sphere|cylinder args ... [units box] "
+           "[move v_x v_y v_z] [rotate v_theta Px Py Pz Rx Ry Rz]")
     rid, style, rest = args[0], args[1], args[2:]
     if rid in runner.sim.regions:
         raise InputError(f"region ID '{rid}' is used already", token=rid)
@@ -231,8 +237,65 @@ def cmd_region(runner, args):
         region, opts = Cylinder(axis, *v), rest[6:]
     else:
         raise unknown("region style", style, ("block", "cylinder", "sphere"))
-    options(runner, "region", opts, ("units",))
+    plain, motion = _region_motion(opts)
+    options(runner, "region", plain, ("units",))
+    if motion is not None:
+        region = moving(region, motion, runner.sim, rid)
+        if runner.sim.variables is not None:
+            # defined ones are checked now (file:line); the rest when the region is first used
+            region.check_variables(defined_only=True)
     runner.sim.regions[rid] = region
+
+
+_REGION_KEYS = ("units", "move", "rotate")
+
+
+def _variable_word(tok: str, what: str, null: bool) -> str | None:
+    if null and tok == "NULL":
+        return None
+    if not tok.startswith("v_") or len(tok) == 2:
+        raise InputError(f"region {what} needs an equal-style variable v_name"
+                         f"{' or NULL' if null else ''}, got '{tok}'", token=tok)
+    return tok[2:]
+
+
+def _region_motion(opts):
+    """The ``move``/``rotate`` keywords out of the trailing options: (other words, Motion)."""
+    plain, move, rotate = [], None, None
+    i = 0
+    while i < len(opts):
+        key = opts[i]
+        if key == "open":
+            raise InputError("region keyword 'open' is not supported in jkrdem (regions are "
+                             "solid; open faces matter only to wall/region, which jkrdem has "
+                             "not)", token=key, allowed=list(_REGION_KEYS), suggestion="")
+        choice(key, _REGION_KEYS, "region keyword")
+        if key == "move":
+            usage = "move v_x v_y v_z (each v_name or NULL)"
+            expect(opts[i + 1:i + 4], (3, None), usage)
+            move = tuple(_variable_word(t, "move", True) for t in opts[i + 1:i + 4])
+            if all(m is None for m in move):
+                raise InputError("region move NULL NULL NULL moves nothing: give at least one "
+                                 "v_name", token=opts[i + 3])
+            i += 4
+        elif key == "rotate":
+            usage = "rotate v_theta Px Py Pz Rx Ry Rz"
+            expect(opts[i + 1:i + 8], (7, None), usage)
+            angle = _variable_word(opts[i + 1], "rotate", False)
+            point = [number(t, "a coordinate of the rotation point P") for t in opts[i + 2:i + 5]]
+            axis = [number(t, "a component of the rotation axis R") for t in opts[i + 5:i + 8]]
+            if not any(axis):
+                raise InputError("region rotate: the axis R must be a nonzero vector, got "
+                                 f"{' '.join(opts[i + 5:i + 8])}", token=opts[i + 7])
+            rotate = (angle, point, axis)
+            i += 8
+        else:
+            plain += opts[i:i + 2]
+            i += 2
+    if move is None and rotate is None:
+        return plain, None
+    angle, point, axis = rotate if rotate is not None else (None, (0, 0, 0), (0, 0, 1))
+    return plain, Motion(move or (None, None, None), angle, tuple(point), tuple(axis))
 
 
 def _enough(rest, n, usage):
