@@ -62,6 +62,11 @@ WRITERS = {
     "print file": ('print "x" file {f}', "p.txt", "p.txt"),
     "print append": ('print "x" append {f}', "p.txt", "p.txt"),
     "write_restart": ("write_restart {f}", "r.restart", "r.restart"),
+    "fix print file": ('fix p all print 1 "x" file {f}\nrun 1', "fp.txt", "fp.txt"),
+    "fix print append": ('fix p all print 1 "x" append {f}\nrun 1', "fa.txt", "fa.txt"),
+    # the variable comes after the fix line, which names the file
+    "fix ave/time file": ("fix a all ave/time 1 1 1 v_k file {f}\nvariable k equal step\nrun 1",
+                          "at.txt", "at.txt"),
 }
 NAMES = sorted(WRITERS)
 

@@ -52,6 +52,14 @@ CASES = {name: WRITERS[name] + (64,) for name in WRITERS
 CASES["print file"] = (f'print "{LONG}" file {{f}}', "p.txt", "p.txt", 64)
 CASES["print append"] = (f'print "{LONG}" append {{f}}', "p.txt", "p.txt", 64)
 CASES["write_restart"] = ("run 1\nwrite_restart {f}", "r.restart", "r.restart", 2048)
+# the fixes' files start with their title: too long for the limit, so the first write fails
+# (file: the replacement is not published; append: the lines are cut off again)
+CASES["fix print file"] = (f'fix p all print 1 "x" file {{f}} title "{LONG}"\nrun 1', "fp.txt",
+                           "fp.txt", 64)
+CASES["fix print append"] = (f'fix p all print 1 "x" append {{f}} title "{LONG}"\nrun 1',
+                             "fa.txt", "fa.txt", 64)
+CASES["fix ave/time file"] = (f'fix a all ave/time 1 1 1 v_k file {{f}} title1 "{LONG}"\n'
+                              "variable k equal step\nrun 1", "at.txt", "at.txt", 64)
 
 
 def drive(jobs, tmp_path) -> list[dict]:

@@ -130,8 +130,22 @@ def check_global(c: Compute, ref: Reference, word: str) -> None:
         raise InputError(f"'{word}': compute {c.id} ({c.style}): {what}", token=word)
 
 
-def check_peratom(c: Compute, ref: Reference, word: str) -> None:
-    _check_columns(c, ref, word, "per-atom", c.peratom_cols)
+def check_peratom(c, ref: Reference, word: str) -> None:
+    _check_columns(c, ref, word, "per-atom", getattr(c, "peratom_cols", None))
+
+
+def peratom_source(sim, ref: Reference, word: str):
+    """The compute (``c_ID``, ``c_ID[i]``) or fix (``f_ID``, ``f_ID[i]``: ``fix ave/atom``)
+    whose per-atom values ``word`` names, checked to give them in that shape."""
+    if ref.kind == "c":
+        source = get_compute(sim, ref.name, word)
+    else:
+        source = sim.fixes.get(ref.name)
+        if source is None:
+            raise InputError(f"'{word}' refers to fix '{ref.name}', which is not defined",
+                             token=word, allowed=sorted(sim.fixes))
+    check_peratom(source, ref, word)
+    return source
 
 
 def check_local(c: Compute, ref: Reference, word: str) -> None:
@@ -139,15 +153,18 @@ def check_local(c: Compute, ref: Reference, word: str) -> None:
 
 
 def _check_columns(c: Compute, ref: Reference, word: str, kind: str, cols) -> None:
-    """A reference c_ID / c_ID[i] must match the compute's per-atom or local output shape."""
+    """A reference c_ID / c_ID[i] (f_ID / f_ID[i]) must match the compute's (fix's) per-atom
+    or local output shape."""
+    what, p = ("compute", "c") if isinstance(c, Compute) else ("fix", "f")
     if cols is None:
-        raise InputError(f"'{word}': compute {c.id} ({c.style}) has no {kind} values", token=word)
+        style = getattr(c, "style", "") or type(c).__name__
+        raise InputError(f"'{word}': {what} {c.id} ({style}) has no {kind} values", token=word)
     if cols == 0 and ref.index is not None:
-        raise InputError(f"'{word}': compute {c.id} gives a {kind} vector: write c_{c.id}",
+        raise InputError(f"'{word}': {what} {c.id} gives a {kind} vector: write {p}_{c.id}",
                          token=word)
     if cols and (ref.index is None or not 1 <= ref.index <= cols):
-        raise InputError(f"'{word}': compute {c.id} gives {cols} {kind} columns: "
-                         f"write c_{c.id}[1] .. c_{c.id}[{cols}]", token=word)
+        raise InputError(f"'{word}': {what} {c.id} gives {cols} {kind} columns: "
+                         f"write {p}_{c.id}[1] .. {p}_{c.id}[{cols}]", token=word)
 
 
 def column(values: np.ndarray, ref: Reference) -> np.ndarray:

@@ -1,13 +1,14 @@
 """``compute ID group reduce mode input1 input2 ...``: a global scalar (one input) or vector
-(several) reducing per-atom attributes (x, vx, fx, radius, mass ...) or per-atom computes
-(``c_ID``, ``c_ID[i]``) over the group."""
+(several) reducing per-atom attributes (x, vx, fx, radius, mass ...), per-atom computes
+(``c_ID``, ``c_ID[i]``), per-atom fix values (``f_ID``, ``f_ID[i]``: ``fix ave/atom``) or
+atom-style variables (``v_name``) over the group."""
 from __future__ import annotations
 
 import numpy as np
 
 from ..core.errors import InputError, unknown
 from .attributes import ATTRIBUTES, atom_values
-from .base import Compute, check_peratom, column, get_compute, parse_reference
+from .base import Compute, column, parse_reference, peratom_source
 
 MODES = ("sum", "min", "max", "ave", "sumsq", "avesq", "sumabs", "aveabs")
 
@@ -30,10 +31,9 @@ class Reduce(Compute):
                 if word not in ATTRIBUTES:
                     raise unknown("compute reduce input", word,
                                   list(ATTRIBUTES) + ["c_ID", "c_ID[i]"])
-            elif ref.kind not in ("c", "v"):
-                raise InputError(f"compute reduce input '{word}': only per-atom attributes, "
-                                 "per-atom computes (c_ID) and atom-style variables (v_name) can "
-                                 "be reduced", token=word)
+            elif ref.kind == "v" and ref.index is not None:
+                raise InputError(f"compute reduce input '{word}': write an atom-style variable "
+                                 "as v_name", token=word)
         self.mode = mode
         self.inputs = list(inputs)
         self.scalar = len(inputs) == 1
@@ -44,9 +44,8 @@ class Reduce(Compute):
         super().check(sim)
         for word in self.inputs:
             ref = parse_reference(word)
-            if ref is not None and ref.kind == "c":
-                c = get_compute(sim, ref.name, word)
-                check_peratom(c, ref, word)
+            if ref is not None and ref.kind in ("c", "f"):
+                peratom_source(sim, ref, word)
             elif ref is not None:
                 _atom_variable(sim, ref.name, word)
 
@@ -56,9 +55,9 @@ class Reduce(Compute):
             return atom_values(sim, word, rows).astype(np.float64)
         if ref.kind == "v":
             return np.asarray(_atom_variable(sim, ref.name, word), dtype=np.float64)[rows]
-        c = get_compute(sim, ref.name, word)
-        check_peratom(c, ref, word)
-        return np.asarray(column(c.compute_peratom(sim), ref), dtype=np.float64)[rows]
+        source = peratom_source(sim, ref, word)
+        return np.asarray(column(np.asarray(source.compute_peratom(sim)), ref),
+                          dtype=np.float64)[rows]
 
     def _reduce(self, a: np.ndarray) -> float:
         m = self.mode

@@ -37,7 +37,8 @@ import weakref
 import numpy as np
 
 from ..compute.attributes import ATTRIBUTES, INTEGER_ATTRIBUTES, atom_values, rows_by_id
-from ..compute.base import check_local, check_peratom, column, get_compute, parse_reference
+from ..compute.base import (check_local, column, get_compute, parse_reference,
+                             peratom_source)
 from ..core.errors import InputError, unknown
 from .atomic import AtomicAppender, atomic_write
 from .confine import write_error
@@ -71,19 +72,17 @@ def format_rows(columns: list[np.ndarray], formats: list[str]) -> str:
         raise InputError(f"dump format '{line.strip()}' does not fit the values: {exc}") from None
 
 
-PERATOM_COLUMNS = list(ATTRIBUTES) + ["c_ID", "c_ID[i]", "v_name"]
+PERATOM_COLUMNS = list(ATTRIBUTES) + ["c_ID", "c_ID[i]", "f_ID", "f_ID[i]", "v_name"]
 
 
 def check_column(word: str, style: str) -> None:
-    """A per-atom dump column: an attribute, ``c_ID``/``c_ID[i]`` of a per-atom compute or
-    ``v_name`` of an atom-style variable."""
+    """A per-atom dump column: an attribute, ``c_ID``/``c_ID[i]`` of a per-atom compute,
+    ``f_ID``/``f_ID[i]`` of a fix with per-atom values (``fix ave/atom``) or ``v_name`` of an
+    atom-style variable."""
     ref = parse_reference(word)
     if ref is None:
         if word not in ATTRIBUTES:
             raise unknown(f"dump {style} column", word, PERATOM_COLUMNS)
-    elif ref.kind == "f":
-        raise InputError(f"dump column '{word}': per-atom values of fixes are not available; "
-                         "allowed: " + ", ".join(PERATOM_COLUMNS), token=word)
     elif ref.kind == "v" and ref.index is not None:
         raise InputError(f"dump column '{word}': write an atom-style variable as v_name",
                          token=word)
@@ -94,8 +93,8 @@ def check_column_refs(sim, word: str) -> None:
     ref = parse_reference(word)
     if ref is None:
         return
-    if ref.kind == "c":
-        check_peratom(get_compute(sim, ref.name, word), ref, word)
+    if ref.kind in ("c", "f"):
+        peratom_source(sim, ref, word)
     elif ref.kind == "v":
         store = sim.variables
         if store is None or ref.name not in store:
@@ -112,10 +111,8 @@ def peratom_column(sim, word: str, rows: np.ndarray, cache: dict) -> np.ndarray:
         return a.astype(np.int64) if word in INTEGER_ATTRIBUTES else a
     key = str(ref.kind) + "_" + ref.name
     if key not in cache:
-        if ref.kind == "c":
-            c = get_compute(sim, ref.name, word)
-            check_peratom(c, ref, word)
-            cache[key] = np.asarray(c.compute_peratom(sim))
+        if ref.kind in ("c", "f"):
+            cache[key] = np.asarray(peratom_source(sim, ref, word).compute_peratom(sim))
         else:
             check_column_refs(sim, word)
             cache[key] = np.asarray(sim.variables.evaluate_atom(ref.name), dtype=np.float64)

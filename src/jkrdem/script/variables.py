@@ -356,13 +356,20 @@ class Variables:
                 return self._vars[word[2:]]._formula.evaluate(self._resolve_atom, array=True)
             finally:
                 self._evaluating.pop()
-        if word.startswith("c_"):
-            from ..compute.base import check_peratom, column, get_compute, parse_reference
+        if word.startswith(("c_", "f_")):
+            from ..compute.base import column, parse_reference, peratom_source
             ref = parse_reference(word)
-            c = get_compute(self.sim, ref.name, word) if ref is not None else None
-            if c is not None and c.peratom_cols is not None:
-                check_peratom(c, ref, word)
-                return np.asarray(column(c.compute_peratom(self.sim), ref), dtype=np.float64)
+            source = None
+            if ref is not None:
+                table = self.sim.computes if ref.kind == "c" else self.sim.fixes
+                source = table.get(ref.name)
+                if ref.kind == "c" and source is None:
+                    from ..compute.base import get_compute
+                    get_compute(self.sim, ref.name, word)
+            if getattr(source, "peratom_cols", None) is not None:
+                return np.asarray(column(np.asarray(peratom_source(self.sim, ref, word)
+                                                    .compute_peratom(self.sim)), ref),
+                                  dtype=np.float64)
         return self._resolve_scalar(word)
 
     # -- substitution ----------------------------------------------------------------------
