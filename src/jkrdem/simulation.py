@@ -617,6 +617,8 @@ class Simulation:
             self.neighbor.build(self.state, self.box, self.threads_now, drop_lost=True)
             self._warn_deep_overlaps()
             self._compute_forces(update=False)
+        for fix in list(self.fixes.values()):
+            fix.setup_end(self)
         self._report_pending = s.n == 0     # reported when insertion brings the first ones
         report.report_setup(self)
         for text in self.materials.warnings:        # soft_particles yes below the E limit
@@ -660,13 +662,14 @@ class Simulation:
         # the set-up forces (update False) also need the parts the step plan moved into the
         # integrator (fused gravity): there every fix's post_force is called
         hooks = (self._hooks("post_force") if update else
-                 [f.post_force for f in self.fixes.values()
+                 [f.post_force for f in sorted(self.fixes.values(), key=lambda f: f.acts_last)
                   if type(f).post_force is not Fix.post_force])
         for hook in hooks:
             hook(self, update)
 
     def _hooks(self, name: str) -> list:
-        """The fixes' ``name`` methods to call in this step, in fix order: base-class no-ops
+        """The fixes' ``name`` methods to call in this step, in fix order (``Fix.acts_last``
+        ones after the others): base-class no-ops
         and fixes idle in it for this run (``Fix.idle_in``) are left out, and a fix on a
         schedule (``Fix.next_due``) is called only when due. Listed once (``add_fix``,
         ``unfix``, set-up and ``reset_timestep`` start again), so a step does no Python work
@@ -674,8 +677,9 @@ class Simulation:
         entry = self._hook_cache.get(name)
         if entry is None:
             base = getattr(Fix, name)
-            fixes = [f for f in self.fixes.values()
-                     if getattr(type(f), name) is not base and not f.idle_in(name, self)]
+            fixes = sorted((f for f in self.fixes.values()
+                            if getattr(type(f), name) is not base and not f.idle_in(name, self)),
+                           key=lambda f: f.acts_last)
             every_step = [f for f in fixes if f.next_due(name, self) is None]
             entry = self._hook_cache[name] = [
                 [getattr(f, name) for f in every_step], [getattr(f, name) for f in fixes],
@@ -782,6 +786,20 @@ class Simulation:
         if name not in EXTRACTABLE:
             raise unknown("per-particle quantity", name, EXTRACTABLE)
         return self.state.by_id(name)
+
+    def delete_particles(self, rows, compress: bool = True) -> int:
+        """Delete the particles at ``rows`` (``delete_atoms``): their contacts and bonds end,
+        the survivors keep theirs, their groups and per-atom data; ``compress``: ids become
+        1..N in the order of the old ids (LAMMPS's default). Returns how many were deleted."""
+        s = self.state
+        rows = np.unique(np.asarray(rows, dtype=np.int64))
+        if rows.size and (rows[0] < 0 or rows[-1] >= s.n):
+            raise InputError(f"particle rows must be within 0..{s.n - 1}")
+        self.neighbor.forget(s.id[rows])
+        s.remove(rows)
+        if compress:
+            self.neighbor.renumbered(s.renumber())
+        return int(rows.size)
 
     def contact_stats(self) -> dict:
         """Contacts of the current list: count, mean coordination, contacts in the JKR neck."""

@@ -33,8 +33,8 @@ def test_unknown_command_suggests_the_right_one():
 
 def test_unknown_fix_style():
     text = failing(BOX, "fix integr all nve/spher")
-    assert text.startswith("fix: unknown fix style 'nve/spher'; allowed: adapt, check/timestep/gran, gravity,")
-    assert " nve/sphere, " in text
+    assert text.startswith("fix: unknown fix style 'nve/spher'; allowed: adapt, ")
+    assert " check/timestep/gran, " in text and " gravity, " in text and " nve/sphere, " in text
     assert text.endswith("did you mean nve/sphere?")
 
 
@@ -160,7 +160,7 @@ def test_location_prefix():
     (BOX, "unfix nothere", "unknown fix ID 'nothere'"),
     (BOX, "set atom 3 diameter 0.002", "no particle has id 3"),
     (BOX, "group g type 2", "atom type 2 is not one of 1..1"),
-    (BOX, "velocity all create 300 4928", "velocity style 'create' is not available yet"),
+    (BOX, "velocity all create 300 4928 dist unifrm", "did you mean uniform?"),
     (BOX, "create_atoms 1 single 0.02 0.005 0.005 units box", "point x = 0.02 is outside the box"),
     (BOX, "create_atoms 1 box", "needs a lattice"),
     (BOX, "run 10 upt", "did you mean upto?"),

@@ -155,6 +155,28 @@ class ParticleState:
             arr[: self.n] = arr[: self.n][order]
         self.layout_version += 1
 
+    def remove(self, rows) -> None:
+        """Delete the particles at ``rows``; the others keep their order and every per-atom
+        field (group bits, wall histories, fix data) goes with its particle."""
+        gone = np.zeros(self.n, dtype=bool)
+        gone[np.asarray(rows, dtype=np.int64)] = True
+        if not gone.any():
+            return
+        keep = np.flatnonzero(~gone)
+        self.permute(np.concatenate([keep, np.flatnonzero(gone)]))
+        self.n = keep.size
+        self._refresh_views()
+
+    def renumber(self) -> np.ndarray:
+        """Ids become 1..N in the order of the old ids (LAMMPS ``compress yes``); returns the
+        old ids in increasing order (old id ``old[k]`` is now ``k + 1``)."""
+        old = np.sort(self.id)
+        new = np.empty(self.n, dtype=np.int64)
+        new[np.argsort(self.id, kind="stable")] = np.arange(1, self.n + 1)
+        self.id[:] = new
+        self._next_id = self.n + 1
+        return old
+
     def index_of(self, ids) -> np.ndarray:
         """Current row of each id (raises InputError for unknown ids)."""
         ids = np.asarray(ids, dtype=np.int64)

@@ -23,7 +23,11 @@ _UNBOUNDED = (np.full(3, -np.inf), np.full(3, np.inf))
 
 
 class Fix:
-    """Base class. ``group`` is the name of a particle group ('all' by default)."""
+    """Base class. ``group`` is the name of a particle group ('all' by default).
+    ``acts_last``: its hooks run after those of every other fix, whatever the order the fixes
+    were defined in (a fix that overwrites what the others computed: ``fix freeze``)."""
+
+    acts_last = False
 
     def __init__(self, id: str, group: str = "all"):
         self.id = id
@@ -44,6 +48,10 @@ class Fix:
 
     def setup(self, sim) -> None:
         """Called at the start of every run (after the neighbour list is built)."""
+
+    def setup_end(self, sim) -> None:
+        """Called at the start of every run after the set-up forces (LAMMPS ``setup`` of a
+        fix: what it samples there sees the forces of the current positions)."""
 
     def remove(self, sim) -> None:
         """Called by ``unfix`` (and when a fix is replaced): drop per-atom fields and the like."""

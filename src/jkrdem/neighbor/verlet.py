@@ -72,6 +72,28 @@ class NeighborList:
         since its build): kernels that read it outside a run must not read a stale one."""
         return self._layout_built == state.layout_version and self.start.shape[0] == state.n + 1
 
+    def forget(self, ids: np.ndarray) -> None:
+        """End every contact and bond of the particles ``ids`` (they are being deleted), so
+        that the next build carries only the survivors' history."""
+        saved = getattr(self, "_saved_ids", None)
+        if saved is None or self.n_pairs == 0:
+            return
+        dead = np.isin(saved, ids)
+        owner = np.repeat(np.arange(saved.shape[0]), np.diff(self.start))
+        self.hist[dead[owner] | dead[self.j]] = 0.0
+
+    def renumbered(self, old_ids: np.ndarray) -> None:
+        """The particles were renumbered (old id ``old_ids[k]`` is now ``k + 1``): the ids the
+        list recorded at its build follow, so that contacts are carried by the new ids."""
+        saved = getattr(self, "_saved_ids", None)
+        if saved is None:
+            return
+        if old_ids.size == 0:
+            self._saved_ids = np.zeros_like(saved)
+            return
+        at = np.minimum(np.searchsorted(old_ids, saved), old_ids.size - 1)
+        self._saved_ids = np.where(old_ids[at] == saved, at + 1, 0).astype(np.int64)
+
     def force_rebuild(self) -> None:
         """Rebuild at the next check whatever the displacements (particle sizes changed)."""
         self._forced = True
