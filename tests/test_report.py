@@ -170,3 +170,14 @@ def test_a_script_of_unknown_length_keeps_the_per_run_bar(monkeypatch):
     sim, runner = _script_sim()
     runner.run_text(SCRIPT.replace("run 160", "variable n equal 160\nrun ${n}"), "in.bars")
     assert len(made) == 2 and [t.total for p in made for t in p.tasks] == [40, 160]
+
+
+def test_runs_shorter_than_ten_steps_inside_a_script_log_without_dividing_by_zero(monkeypatch):
+    # the movingMeshGran tutorial's 'run 30000 upto' is a run of one step
+    from jkrdem import report
+    monkeypatch.setattr(report, "PROGRESS_AFTER_S", 0.0)
+    monkeypatch.setattr(report, "SCRIPT_PROGRESS_AFTER_S", 0.0)
+    sim, runner = _script_sim()
+    runner.run_text(SCRIPT.replace("run 40\nrun 160\n", "run 1\nrun 3\nrun 196\n"), "in.one")
+    assert sim.step == 200
+    assert any("; script " in m for m in sim.messages if m.startswith("progress:"))

@@ -141,6 +141,8 @@ def run_with_progress_lines(sim, steps: int, script: ScriptProgress | None = Non
         for _ in range(target - done):
             sim._advance()
         done = target
+        if done == 0:           # a run shorter than ten steps: its first tenths are empty
+            continue
         elapsed = time.perf_counter() - start
         run_line = done < steps and elapsed >= PROGRESS_AFTER_S
         script_line = False
