@@ -7,9 +7,8 @@ change the order of floating-point sums between them.
 Each tutorial also has to land on what LIGGGHTS printed for it for the particles at the end
 (REFERENCE.md; see RUNS): DEM runs are chaotic, so bulk values are not compared here.
 
-The tutorials that jkrdem refuses on purpose (``in.oldModels``: the pre-3.0 pair styles) end
-in one clear error line; ``conveyor`` was not run by LIGGGHTS either and is left out here
-(its run is 140000 steps).
+The tutorial that jkrdem refuses on purpose (``in.oldModels``: the pre-3.0 pair styles) ends
+in one clear error line.
 """
 from __future__ import annotations
 
@@ -44,7 +43,11 @@ RUNS = {
     "meshGran/in.meshGran": 500,
     "movingMeshGran/in.movingMeshGran": 1355,
     "insert_stream/in.insert_stream": 1200,
+    "insert_stream/in.insert_stream_reset_timestep": 1800,
+    "conveyor/in.conveyor": None,           # LIGGGHTS was not run on it: no count to compare
 }
+# scripts that continue another one's restart: the other runs first, by the same route
+BEFORE = {"insert_stream/in.insert_stream_reset_timestep": "in.insert_stream"}
 REFUSED = {"contactModels/in.oldModels": "old pair style"}
 
 API_DRIVER = r"""
@@ -85,8 +88,18 @@ def _dumps(folder: Path) -> list[str]:
 def test_tutorial_runs_the_same_through_the_cli_and_the_api(script, tmp_path):
     cli_dir, api_dir = _copy(script, tmp_path / "cli"), _copy(script, tmp_path / "api")
     name = Path(script).name
+    names = [BEFORE[script], name] if script in BEFORE else [name]
+
+    def route(job):
+        run, folder = job
+        for each in names:
+            done = run(folder, each)
+            if done.returncode:
+                break
+        return done
+
     with ThreadPoolExecutor(2) as pool:           # the two routes side by side on two cores
-        cli, api = pool.map(lambda job: job[0](job[1], name), [(_cli, cli_dir), (_api, api_dir)])
+        cli, api = pool.map(route, [(_cli, cli_dir), (_api, api_dir)])
     assert cli.returncode == 0, cli.stderr
     assert api.returncode == 0, api.stderr
     assert "Traceback" not in cli.stderr + api.stderr
@@ -95,8 +108,9 @@ def test_tutorial_runs_the_same_through_the_cli_and_the_api(script, tmp_path):
     match, mismatch, errors = filecmp.cmpfiles(cli_dir, api_dir, dumps, shallow=False)
     assert not mismatch and not errors, mismatch + errors
     atoms = json.loads((api_dir / "api-result.json").read_text())["atoms"]
-    assert atoms == pytest.approx(RUNS[script], rel=TOLERANCE.get(script, 0.0))
-    assert f"with {atoms} particles" in (cli_dir / "log.jkrdem").read_text()
+    if RUNS[script] is not None:
+        assert atoms == pytest.approx(RUNS[script], rel=TOLERANCE.get(script, 0.0))
+    assert atoms > 0 and f"with {atoms} particles" in (cli_dir / "log.jkrdem").read_text()
 
 
 @pytest.mark.parametrize("script, message", sorted(REFUSED.items()))
