@@ -71,6 +71,26 @@ def test_count_and_mass_equal_the_particles_through_the_square():
     assert vec[0] == fix.mass and vec[1] == fix.count and vec[4] == vec[5] == 0.0
 
 
+def test_delete_atoms_removes_exactly_the_particles_that_crossed():
+    """An outlet: what crossed the square is deleted at once (f_ID[5], [6] equal [1], [2]);
+    the others, beside the square or above it, fall on; ids are kept, as LIGGGHTS."""
+    x0 = grid_stream()
+    sim, mesh = falling_sim(x0)
+    ids0 = sim.extract("id")
+    fix = sim.add_fix(MassflowMesh("mf", mesh, vec_side=(0, 0, -1), delete_atoms=True))
+    sim.run(450)
+    sim.run(450)                                  # the list and the outputs go on after it
+    inside = np.all(np.abs(x0[:, :2]) <= H, axis=1)
+    kept = sim.extract("id")
+    crossed = np.setdiff1d(ids0, kept)
+    vec = fix.compute_vector(sim)
+    assert crossed.size == fix.count == vec[5] > 10 and vec[4] == vec[0]
+    assert np.all(inside[crossed - 1])            # ids are the rows of x0 plus one
+    z1 = sim.extract("x")[:, 2]
+    from_above = inside[kept - 1] & (x0[kept - 1, 2] > 0)
+    assert np.all(z1[from_above] > 0)             # none that came down through it is left
+
+
 def test_sideways_crossing_point_decides():
     """Particles start beside the square and drift into its footprint (or out of it) before
     they reach the plane: the crossing point, not the start or the end, decides."""
@@ -234,7 +254,7 @@ def test_file_is_confined(tmp_path):
 
 @pytest.mark.parametrize("args, message", [
     ("mesh m vec_side 0 0 -1 cuont once", "did you mean count"),
-    ("mesh m vec_side 0 0 -1 delete_atoms yes", "cannot remove particles"),
+    ("mesh m vec_side 0 0 -1 delete_atoms maybe", "unknown massflow/mesh delete_atoms"),
     ("mesh m vec_side 1 0 0", "lies in the mesh plane"),
     ("mesh m vec_side 0 0 0", "nonzero vector"),
     ("mesh m point_at_outlet 0 0 0", "needs 'count once'"),

@@ -180,7 +180,7 @@ _MASSFLOW_KEYS = ("mesh", "vec_side", "count", "point_at_outlet", "inside_out", 
 def fix_massflow_mesh(runner, fix_id, group, args):
     """``fix ID group massflow/mesh mesh MESH_ID vec_side vx vy vz [count once|multiple]
     [point_at_outlet px py pz] [inside_out] [file F | append F] [writeTime] [screen yes|no]
-    [delete_atoms no]`` (walls/massflow.py)."""
+    [delete_atoms yes|no]`` (walls/massflow.py)."""
     from ..io.confine import policy_of
     from ..walls.massflow import MassflowMesh
     usage = "massflow/mesh mesh MESH_ID vec_side vx vy vz [count once|multiple] ..."
@@ -212,10 +212,9 @@ def fix_massflow_mesh(runner, fix_id, group, args):
             kw["file"], kw["append"] = value, key == "append"
         elif key == "screen":
             kw["screen"] = choice(value, ("yes", "no"), "massflow/mesh screen") == "yes"
-        elif choice(value, ("yes", "no"), "massflow/mesh delete_atoms") == "yes":
-            raise InputError("massflow/mesh delete_atoms yes is not available in this version "
-                             "(jkrdem cannot remove particles during a run); use delete_atoms "
-                             "no", token=value, allowed=["no"], suggestion="")
+        else:
+            kw["delete_atoms"] = choice(value, ("yes", "no"),
+                                        "massflow/mesh delete_atoms") == "yes"
         i += 2
     if mesh_fix is None:
         raise InputError(f"massflow/mesh needs 'mesh MESH_ID' ({usage})",

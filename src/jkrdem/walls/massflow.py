@@ -1,6 +1,6 @@
 """``fix ID group massflow/mesh mesh MESH vec_side vx vy vz [count once|multiple]
 [point_at_outlet px py pz [inside_out]] [file F | append F] [writeTime] [screen yes|no]
-[delete_atoms no]`` (LIGGGHTS ``fix_massflow_mesh.cpp``): the mass and number of the group's
+[delete_atoms yes|no]`` (LIGGGHTS ``fix_massflow_mesh.cpp``): the mass and number of the group's
 particles that cross a mesh/surface from its inner side to its outer side.
 
 Outer side: with ``vec_side`` (the mesh must be planar) the side of the plane ``vec_side``
@@ -17,8 +17,9 @@ makes it.
 
 ``f_ID[1..6]``: total mass crossed, particle count, mass flow rate and particle rate (since the
 previous output that read them, over the simulated time since then, as LIGGGHTS), mass and
-count deleted (always 0: ``delete_atoms yes`` is refused, jkrdem cannot remove particles
-during a run). Units: mass, particles, mass/time, 1/time.
+count deleted: with ``delete_atoms yes`` a particle that crossed is removed at once
+(``Simulation.delete_particles``, ids kept as LIGGGHTS does: an outlet of a hopper).
+Units: mass, particles, mass/time, 1/time.
 """
 from __future__ import annotations
 
@@ -108,7 +109,7 @@ class MassflowMesh(Fix):
     def __init__(self, id: str, mesh_fix, group: str = "all", *, vec_side=None,
                  once: bool = False, point_at_outlet=None, inside_out: bool = False,
                  file: str | None = None, append: bool = False, write_time: bool = False,
-                 screen: bool = False):
+                 screen: bool = False, delete_atoms: bool = False):
         super().__init__(id, group)
         if vec_side is None and point_at_outlet is None:
             raise InputError("massflow/mesh needs 'vec_side vx vy vz' or 'point_at_outlet px py "
@@ -133,6 +134,7 @@ class MassflowMesh(Fix):
         self.append = bool(append)
         self.write_time = bool(write_time)
         self.screen = bool(screen)
+        self.delete_atoms = bool(delete_atoms)
         if self.point_at_outlet is None:
             self._normal(check=True)
         self._side = f"massflow_{id}"          # per-atom marker (UNKNOWN ...), as LIGGGHTS
@@ -142,6 +144,8 @@ class MassflowMesh(Fix):
         self._t_count = 0.0                    # time since the last output read the rates
         self._mass_last = 0.0
         self._count_last = 0
+        self._mass_deleted = 0.0
+        self._count_deleted = 0
         self._rates = (None, 0.0, 0.0)         # (step, mass rate, count rate) of that output
         self._appender = None
         self._finalizer = None
@@ -241,6 +245,9 @@ class MassflowMesh(Fix):
             self._mass += float(s.mass[hit_rows].sum())
             self._count += int(hit_rows.size)
             self._report(sim, hit_rows)
+            if self.delete_atoms:
+                self._mass_deleted += float(s.mass[hit_rows].sum())
+                self._count_deleted += sim.delete_particles(hit_rows, compress=False)
 
     def _rim(self) -> np.ndarray:
         m = self._mesh
@@ -308,7 +315,8 @@ class MassflowMesh(Fix):
             self._rates = (sim.step, mass_rate, count_rate)
             self._t_count = 0.0
             self._mass_last, self._count_last = self._mass, self._count
-        return np.array([self._mass, float(self._count), mass_rate, count_rate, 0.0, 0.0])
+        return np.array([self._mass, float(self._count), mass_rate, count_rate,
+                         self._mass_deleted, float(self._count_deleted)])
 
     @property
     def mass(self) -> float:
@@ -321,7 +329,8 @@ class MassflowMesh(Fix):
     # -- restarts ---------------------------------------------------------------------------
     def state_dict(self) -> dict:
         return {"mass": self._mass, "count": self._count, "t_count": self._t_count,
-                "mass_last": self._mass_last, "count_last": self._count_last}
+                "mass_last": self._mass_last, "count_last": self._count_last,
+                "mass_deleted": self._mass_deleted, "count_deleted": self._count_deleted}
 
     def load_state(self, state: dict) -> None:
         self._mass = float(state["mass"])
@@ -329,6 +338,8 @@ class MassflowMesh(Fix):
         self._t_count = float(state["t_count"])
         self._mass_last = float(state["mass_last"])
         self._count_last = int(state["count_last"])
+        self._mass_deleted = float(state.get("mass_deleted", 0.0))
+        self._count_deleted = int(state.get("count_deleted", 0))
 
 
 def _publish_quietly(appender) -> None:
