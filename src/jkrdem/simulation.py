@@ -798,7 +798,10 @@ class Simulation:
         self.neighbor.forget(s.id[rows])
         s.remove(rows)
         if compress:
-            self.neighbor.renumbered(s.renumber())
+            old_ids = s.renumber()
+            self.neighbor.renumbered(old_ids)
+            for fix in list(self.fixes.values()):
+                fix.particles_renumbered(self, old_ids)
         return int(rows.size)
 
     def contact_stats(self) -> dict:

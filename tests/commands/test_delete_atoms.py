@@ -228,3 +228,25 @@ def test_delete_atoms_needs_the_box():
     sim.command("region ball sphere 0.5 0.5 0.5 0.3 units box")
     with pytest.raises(InputError, match="needs the box"):
         sim.command("delete_atoms region ball")
+
+
+def test_fix_adapt_reset_restores_the_right_particles_after_ids_are_compressed():
+    """fix adapt ... reset yes keeps the original radii by id: compressing the ids must carry
+    them to the new numbers (Fix.particles_renumbered), not onto other particles."""
+    from jkrdem.script import ScriptRunner
+    sim = lattice_sim()
+    radius0 = sim.state.by_id("radius")
+    radius0[::2] = 0.02                              # every other particle its own size
+    sim.state.radius[np.argsort(sim.state.id)] = radius0
+    sim.state.update_mass()
+    runner = ScriptRunner(sim)
+    runner.run_text("variable d atom 2.4*radius\nfix ad all adapt 1 atom diameter v_d reset yes\n"
+                    "timestep 1e-9\nrun 1\n", "in.adapt")
+    sim.command("region low block 0 1 0 1 0 0.5 units box")
+    sim.command("delete_atoms region low")          # ids 1..125 -> the upper half, renumbered
+    sim.command("unfix ad")
+    # the survivors are the old ids whose z >= 0.5, in order; their radii are back
+    c = (np.arange(5) + 0.5) / 5
+    x = np.stack(np.meshgrid(c, c, c, indexing="ij"), axis=-1).reshape(-1, 3)
+    old_ids = np.flatnonzero(x[:, 2] > 0.5) + 1      # z = 0.5 lies on the region: deleted
+    np.testing.assert_array_equal(sim.state.by_id("radius"), radius0[old_ids - 1])

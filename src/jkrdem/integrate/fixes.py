@@ -53,6 +53,10 @@ class Fix:
         """Called at the start of every run after the set-up forces (LAMMPS ``setup`` of a
         fix: what it samples there sees the forces of the current positions)."""
 
+    def particles_renumbered(self, sim, old_ids: np.ndarray) -> None:
+        """The ids were renumbered (``delete_atoms ... compress yes``): old id ``old_ids[k]``
+        is now ``k + 1``. A fix that keeps particles by id maps them here."""
+
     def remove(self, sim) -> None:
         """Called by ``unfix`` (and when a fix is replaced): drop per-atom fields and the like."""
 

@@ -115,6 +115,14 @@ class AdaptDiameter(Fix):
         s.update_mass(rows)
         sim.neighbor.force_rebuild()
 
+    def particles_renumbered(self, sim, old_ids: np.ndarray) -> None:
+        if self._original is None:
+            return
+        ids, radius = self._original
+        at = np.minimum(np.searchsorted(old_ids, ids), max(old_ids.size - 1, 0))
+        alive = old_ids[at] == ids if old_ids.size else np.zeros(ids.shape, dtype=bool)
+        self._original = ((at + 1)[alive].astype(np.int64), radius[alive])
+
     def remove(self, sim) -> None:
         if self.reset and self._original is not None:
             ids, radius = self._original
