@@ -103,3 +103,13 @@ def impact(model: str, v: float, dt: float, *, r: float = 1e-3, e: float = 1.0,
             return (vx[1] - vx[0]) / v, steps, True
     vx = sim.extract("v")[:, 0]
     return (vx[1] - vx[0]) / v, steps, False
+
+
+def hertz_lines(E: float = 1e7, nu: float = 0.25, e: float = 0.5, mu: float = 0.5) -> str:
+    """The material and pair-style lines of a one-type Hertz script with tangential history,
+    for the script tests whose subject is something else."""
+    return (f"fix m1 all property/global youngsModulus peratomtype {E:g}\n"
+            f"fix m2 all property/global poissonsRatio peratomtype {nu:g}\n"
+            f"fix m3 all property/global coefficientRestitution peratomtypepair 1 {e:g}\n"
+            f"fix m4 all property/global coefficientFriction peratomtypepair 1 {mu:g}\n"
+            "pair_style gran model hertz tangential history\npair_coeff * *\n")

@@ -1,8 +1,10 @@
 """What the run summary says is true of the run (issue 12, misleading messages): wall contacts
 are counted, the JKR neck is named only for the model that has one, the Hertz contact time only
 for Hertz-type springs, and a wall line names the wall's material type."""
+import pytest
+
 import jkrdem
-from helpers import make_sim
+from helpers import hertz_lines, make_sim
 
 
 def _resting_sphere(model: str, wall_type: int = 1) -> jkrdem.Simulation:
@@ -84,13 +86,7 @@ SCRIPT = """\
 units si
 region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box
 create_box 1 box
-fix m1 all property/global youngsModulus peratomtype 5e6
-fix m2 all property/global poissonsRatio peratomtype 0.25
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-7
+""" + hertz_lines(E=5e6) + """timestep 1e-7
 create_atoms 1 single 0 0 0 units box
 set atom 1 diameter 0.002 density 2500
 fix nve all nve/sphere
@@ -134,7 +130,9 @@ def test_a_script_of_short_runs_logs_each_tenth_of_the_script(monkeypatch):
     assert all("of 200 steps" in line for line in lines)
 
 
-def test_on_a_terminal_one_bar_spans_every_run_of_the_script(monkeypatch):
+@pytest.fixture
+def bars(monkeypatch):
+    """A terminal (stdout says it is a TTY), and every rich progress bar made, in order."""
     import sys
 
     import rich.progress
@@ -147,29 +145,21 @@ def test_on_a_terminal_one_bar_spans_every_run_of_the_script(monkeypatch):
 
     monkeypatch.setattr(rich.progress, "Progress", Counted)
     monkeypatch.setattr(sys.stdout, "isatty", lambda: True)
+    return made
+
+
+def test_on_a_terminal_one_bar_spans_every_run_of_the_script(bars):
     sim, runner = _script_sim()
     runner.run_text(SCRIPT, "in.bar")
-    assert len(made) == 1
-    task = made[0].tasks[0]
-    assert task.total == 200 and task.completed == 200 and made[0].live.is_started is False
+    assert len(bars) == 1
+    task = bars[0].tasks[0]
+    assert task.total == 200 and task.completed == 200 and bars[0].live.is_started is False
 
 
-def test_a_script_of_unknown_length_keeps_the_per_run_bar(monkeypatch):
-    import sys
-
-    import rich.progress
-    made = []
-
-    class Counted(rich.progress.Progress):
-        def __init__(self, *args, **kwargs):
-            super().__init__(*args, **kwargs)
-            made.append(self)
-
-    monkeypatch.setattr(rich.progress, "Progress", Counted)
-    monkeypatch.setattr(sys.stdout, "isatty", lambda: True)
+def test_a_script_of_unknown_length_keeps_the_per_run_bar(bars):
     sim, runner = _script_sim()
     runner.run_text(SCRIPT.replace("run 160", "variable n equal 160\nrun ${n}"), "in.bars")
-    assert len(made) == 2 and [t.total for p in made for t in p.tasks] == [40, 160]
+    assert len(bars) == 2 and [t.total for p in bars for t in p.tasks] == [40, 160]
 
 
 def test_runs_shorter_than_ten_steps_inside_a_script_log_without_dividing_by_zero(monkeypatch):

@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from helpers import hertz_lines
+
 import jkrdem
 from jkrdem.script.runner import ScriptRunner
 
@@ -16,13 +18,7 @@ atom_style granular
 boundary f f f
 region box block 0 0.1 0 0.1 0 0.1 units box
 create_box 1 box
-fix m1 all property/global youngsModulus peratomtype 1e7
-fix m2 all property/global poissonsRatio peratomtype 0.25
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-4
+""" + hertz_lines() + """timestep 1e-4
 create_atoms 1 single 0.02 0.05 0.08 units box
 create_atoms 1 single 0.08 0.05 0.07 units box
 set atom * diameter 0.004

@@ -6,6 +6,8 @@ import textwrap
 import numpy as np
 import pytest
 
+from helpers import hertz_lines
+
 from jkrdem import InputError, Simulation
 from jkrdem.commands.args import split_line
 from jkrdem.script import ScriptRunner
@@ -126,13 +128,7 @@ def test_insert_pack_target_beyond_the_memory_is_refused_at_its_line():
 
 
 MATERIAL = """\
-fix m1 all property/global youngsModulus peratomtype 5e6
-fix m2 all property/global poissonsRatio peratomtype 0.25
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-6
+""" + hertz_lines(E=5e6) + """timestep 1e-6
 """
 
 

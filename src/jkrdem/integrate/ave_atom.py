@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..compute.base import check_peratom, column
+from ..compute.base import check_peratom, column, get_compute
 from ..core.errors import InputError
 from .averages import (ATTRIBUTES, PER_ATOM_FORMS, Averaging, check_frequency, fix_of,
                        reference, variable_style)
@@ -57,12 +57,10 @@ class AveAtom(Averaging):
             if ref is None:
                 continue
             if ref.kind == "c":
-                c = sim.computes.get(ref.name)
-                if c is None:
-                    if defined_only:
-                        continue
-                    raise InputError(f"'{word}' refers to compute '{ref.name}', which is not "
-                                     "defined", token=word, allowed=sorted(sim.computes))
+                c = (sim.computes.get(ref.name) if defined_only
+                     else get_compute(sim, ref.name, word))
+                if c is None:           # defined_only: checked again at the run
+                    continue
                 check_peratom(c, ref, word)
             elif ref.kind == "f":
                 fix = fix_of(sim, self.id, ref, word, defined_only, self.style)

@@ -20,7 +20,7 @@ import json
 
 import numpy as np
 
-from ..compute.base import check_global, global_value, parse_reference
+from ..compute.base import check_global, get_compute, global_value, parse_reference
 from ..core.errors import InputError, unknown
 from .fix_print import LineFile, variables_of
 from .fixes import Fix
@@ -259,12 +259,10 @@ class AveTime(Averaging):
         extensive, rows = [], []
         for word, ref in zip(self.values, self._refs):
             if ref.kind == "c":
-                c = sim.computes.get(ref.name)
-                if c is None:
-                    if defined_only:
-                        continue
-                    raise InputError(f"'{word}' refers to compute '{ref.name}', which is not "
-                                     "defined", token=word, allowed=sorted(sim.computes))
+                c = (sim.computes.get(ref.name) if defined_only
+                     else get_compute(sim, ref.name, word))
+                if c is None:           # defined_only: checked again at the run
+                    continue
                 if self.mode == "scalar":
                     check_global(c, ref, word)
                 elif not c.vector_size:
