@@ -15,6 +15,7 @@ import jkrdem
 from jkrdem.core.errors import InputError
 from jkrdem.core.region import Block, Cylinder, Sphere
 
+from helpers import hertz_lines
 from insert.insert_helpers import commands
 
 DT = 1e-4
@@ -149,12 +150,7 @@ def _insertion_sim():
         boundary p p f
         region world block 0 0.2 0 0.02 0 0.02 units box
         create_box 1 world
-        fix m1 all property/global youngsModulus peratomtype 1e7
-        fix m2 all property/global poissonsRatio peratomtype 0.25
-        fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-        fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-        pair_style gran model hertz tangential history
-        pair_coeff * *
+    """ + hertz_lines() + """
         timestep 1e-5
         variable vx equal 5.0
         variable dx equal v_vx*time

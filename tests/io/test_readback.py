@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import jkrdem
+from helpers import hertz_lines
 
 vtk = pytest.importorskip("vtk")
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
@@ -26,13 +27,7 @@ atom_style granular
 region reg block -0.03 0.03 -0.03 0.03 -0.005 0.08 units box
 create_box 1 reg
 neighbor 0.001 bin
-fix m1 all property/global youngsModulus peratomtype 5e6
-fix m2 all property/global poissonsRatio peratomtype 0.45
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep 1e-5
+{hertz_lines(E=5e6, nu=0.45, e=0.3)}timestep 1e-5
 fix nve all nve/sphere
 fix g all gravity 9.81 vector 0 0 -1
 fix cup all mesh/surface/stress file {MESH_STL} type 1 move -20 -20 0 scale 0.001
