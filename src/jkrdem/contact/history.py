@@ -7,10 +7,11 @@ and rolling models and is cleared when the contact ends. The *bond* block (``[CO
 HIST_LEN)``, spec §7) belongs to ``cohesion bond`` and lives as long as the bond, whether or
 not the spheres touch; only pair contacts use it (walls hold no bonds).
 
-A row only needs the columns its model combination touches (``row_length``): the neighbour
-list of a plain hertz/jkr model keeps 5 columns, as before rolling and bonds existed, so the
-common case pays nothing for them. Wall history is always ``HIST_LEN`` wide (one row per
-particle, so the cost is negligible).
+A row only needs the columns its model combination touches (``row_length``, from the
+sub-models' declared history columns): the neighbour list of a plain hertz/jkr model keeps 5
+columns, as before rolling and bonds existed, so the common case pays nothing for them. Another
+cohesion model owns the bond block's columns from ``BOND`` on; its first column marks a live
+state that the neighbour layer carries over a rebuild (as it does a bond).
 """
 import numpy as np
 
@@ -39,10 +40,8 @@ FLIP_ON_SWAP[[XI0, XI1, XI2, MR0, MR1, MR2, BFT0, BFT1, BFT2, BTN0, BTN1, BTN2,
 
 
 def row_length(model) -> int:
-    """History columns a pair neighbour list needs for ``model`` (a ContactModel): the composed
-    kernel of that model touches no column at or beyond this."""
-    if model.cohesion == "bond":
-        return HIST_LEN
-    if model.rolling == "epsd2":
-        return ROLLING_LEN
-    return BASE_LEN
+    """History columns a row needs for ``model`` (a ContactModel): the contact block and every
+    column the chosen sub-models declare (``declare.py``), so the composed kernel of that model
+    touches no column at or beyond this."""
+    from .registry import chosen    # the registry imports the sub-models, which import this
+    return max([BASE_LEN] + [d.row_length for d in chosen(model)])

@@ -8,9 +8,15 @@ One time step's contact work for particle pairs: a half neighbour list in CSR fo
 (``nl_start``, ``nl_j``) with a periodic-image code per entry; each chunk of particles
 accumulates into its own force buffer so the parallel loop has no write races.
 
-``ROLLING``, ``SPRING``, ``COHESION`` and ``BOND`` are compile-time constants of the chosen
-sub-models: the branches they guard vanish from a kernel that does not need them, so the
+``ROLLING``, ``SPRING``, ``COHESION``, ``BOND`` and ``BEYOND`` are compile-time constants of the
+chosen sub-models: the branches they guard vanish from a kernel that does not need them, so the
 plain models run the code (and touch the history columns) they ran before those existed.
+
+The beyond-contact hook (``BEYOND``, a cohesion model that acts while the surfaces are apart,
+e.g. a liquid bridge): ``cohesion_near(r², r_i, r_j, h, c)`` says whether an apart pair that the
+normal model does not hold goes on to the contact law (within the model's reach, or holding
+state), and ``cohesion_apart(...)`` gives its force there (``_apart``); pairs and every wall
+kind call them.
 """
 import math
 
@@ -25,7 +31,7 @@ from jkrdem.contact.history import (ACTIVE, BOND as BOND_COL, CONTACT_END, MR0, 
 from jkrdem.contact.normal.hertz import contact_radius, force, spring_force, tangential_coefficients, touching  # NORMAL
 from jkrdem.contact.tangential.history import force as tangential_force  # TANGENTIAL
 from jkrdem.contact.rolling.off import ROLLING, SPRING, torque as rolling_torque  # ROLLING
-from jkrdem.contact.cohesion.off import BOND, COHESION, bond as bond_force, force as cohesion_force  # COHESION
+from jkrdem.contact.cohesion.off import BEYOND, BOND, COHESION, apart as cohesion_apart, bond as bond_force, force as cohesion_force, near as cohesion_near  # COHESION
 # --- end of sub-models ---
 
 
@@ -75,6 +81,9 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
             # the contact block only: a bond outlives the contact (history.py)
             for col in range(min(CONTACT_END, h.shape[0])):
                 h[col] = 0.0
+        if BEYOND:
+            return _apart(dx0, dx1, dx2, r, delta, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
+                          wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update)
         return zero
     # two centres at one point (an input mistake, warned at set-up): no normal, no force,
     # instead of a division by zero inside a parallel loop
@@ -96,7 +105,7 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     a = contact_radius(delta, R, c, h[RADIUS])
     fn, fn_c = force(delta, vn, a, R, m, c)
     if COHESION:
-        f_coh = cohesion_force(delta, r, ri, rj, R, c)
+        f_coh = cohesion_force(delta, r, ri, rj, R, c, h, update)
         fn += f_coh
         if c[TANG_REDUCE] != 0.0:
             fn_c += f_coh
@@ -132,6 +141,35 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, ti0, ti1, ti2, tj0, tj1, tj2)
 
 
+@njit(cache=True, inline="always")
+def _apart(dx0, dx1, dx2, r, delta, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
+           wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update):
+    """The beyond-contact hook: the cohesion model's force while the normal model holds no
+    contact (δ < 0 or let go), with the kinematics of ``_contact_core`` (lever arms r − δ/2).
+    ``cohesion_apart`` returns (acting, F_n (positive = repulsive), F_t (3)) and says itself
+    whether the pair is within its reach. Same result layout as ``_contact_core``."""
+    rinv = 1.0 / max(r, 1e-300)
+    n0, n1, n2 = dx0 * rinv, dx1 * rinv, dx2 * rinv
+    li = ri - 0.5 * delta
+    lj = rj - 0.5 * delta
+    w0 = li * wi0 + lj * wj0
+    w1 = li * wi1 + lj * wj1
+    w2 = li * wi2 + lj * wj2
+    vc0 = vi0 - vj0 - (w1 * n2 - w2 * n1)
+    vc1 = vi1 - vj1 - (w2 * n0 - w0 * n2)
+    vc2 = vi2 - vj2 - (w0 * n1 - w1 * n0)
+    vn = vc0 * n0 + vc1 * n1 + vc2 * n2
+    acting, fn, ft0, ft1, ft2 = cohesion_apart(delta, r, ri, rj, R, m, vn, vc0 - vn * n0,
+                                               vc1 - vn * n1, vc2 - vn * n2, h, c, dt, update)
+    if not acting:
+        return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    cx = n1 * ft2 - n2 * ft1
+    cy = n2 * ft0 - n0 * ft2
+    cz = n0 * ft1 - n1 * ft0
+    return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, -li * cx, -li * cy, -li * cz,
+            -lj * cx, -lj * cy, -lj * cz)
+
+
 # numpy's error model in every compiled law: a zero divisor (velocities blown up to 1e300)
 # gives inf/nan, which the state check reports with the step and particle, instead of an
 # exception inside the parallel loop that numba can only report as SystemError
@@ -162,8 +200,12 @@ def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_ima
             h = hist[k]
             if rsq >= radsum * radsum and h[ACTIVE] == 0.0:
                 # apart and not in contact: the common case, decided cheaply; with bonds
-                # only a bonded pair, or one that may bond now, goes on
-                if not BOND or (h[BOND_COL] == 0.0 and not create):
+                # only a bonded pair, or one that may bond now, goes on; with a beyond-contact
+                # model one that model acts on
+                if BEYOND:
+                    if not cohesion_near(rsq, ri, rj, h, coef[ti, ptype[j] - 1]):
+                        continue
+                elif not BOND or (h[BOND_COL] == 0.0 and not create):
                     continue
             c = coef[ti, ptype[j] - 1]
             res = _contact(dx0, dx1, dx2, rsq, ri, rj, mass[i], mass[j],
@@ -248,7 +290,11 @@ def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, sh
             rsq = dx0 * dx0 + dx1 * dx1 + dx2 * dx2
             radsum = radius[i] + radius[j]
             if rsq >= radsum * radsum and hist[k, ACTIVE] == 0.0:
-                if not BOND or hist[k, BOND_COL] == 0.0:
+                if BEYOND:
+                    if not cohesion_near(rsq, radius[i], radius[j], hist[k],
+                                         coef[ptype[i] - 1, ptype[j] - 1]):
+                        continue
+                elif not BOND or hist[k, BOND_COL] == 0.0:
                     continue
             for col in range(h.shape[0]):    # a loop: slice assignment compiled numba's
                 h[col] = hist[k, col]        # broadcasting and its error messages (~3 s)

@@ -41,8 +41,9 @@ def _fill2(dst, value):
 
 
 @njit(cache=True)
-def _potential_contacts(p, ri, c0, c1, cand_tri, tris, reach, slots, kt, kq, kd, kf):
-    """Candidates touching now, or held beyond touch (JKR neck) by a slot of their triangle."""
+def _potential_contacts(p, ri, c0, c1, cand_tri, tris, reach, slots, beyond, kt, kq, kd, kf):
+    """Candidates touching now, or held beyond touch (JKR neck) by a slot of their triangle, or
+    within reach when the model acts beyond contact (``beyond``: its hook decides)."""
     nk = 0
     for k in range(c0, c1):
         t = cand_tri[k]
@@ -55,7 +56,7 @@ def _potential_contacts(p, ri, c0, c1, cand_tri, tris, reach, slots, kt, kq, kd,
             for s in range(slots.shape[0]):
                 if slots[s] == t + 1:
                     held = True
-            if not held:
+            if not (held or beyond):
                 continue
         k = nk
         if nk == kt.shape[0]:     # full (a vertex shared by many triangles): keep the closest

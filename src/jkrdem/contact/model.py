@@ -10,58 +10,47 @@ from dataclasses import dataclass
 from typing import Sequence
 
 from ..core.errors import InputError, did_you_mean, unknown
+from . import registry
+from .fills import BOND_DAMPING_PROPERTIES
 
-NORMAL_MODELS = ("hooke", "hertz", "jkr", "jkr/general")
-TANGENTIAL_MODELS = ("history", "no_history")
-COHESION_MODELS = ("off", "sjkr", "sjkr2", "bond")
-ROLLING_MODELS = ("off", "cdt", "epsd2")
+# the names of each slot's models come from the registry (``registry.names``); these tuples are
+# the models known at import, kept for callers that list them
+NORMAL_MODELS = registry.names("normal")
+TANGENTIAL_MODELS = registry.names("tangential")
+COHESION_MODELS = registry.names("cohesion")
+ROLLING_MODELS = registry.names("rolling_friction")
 _JKR_MODELS = ("jkr", "jkr/general")
 _SJKR_MODELS = ("sjkr", "sjkr2")
 _FRICTION_LIMITS = ("hertz", "thornton")
 _BREAK_AT = ("critical", "pulloff")
 _ON_OFF = ("off", "on")
-
-# model type -> (names available now, names recognised but coming in a later release)
-_MODEL_TYPES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "tangential": (TANGENTIAL_MODELS, ()),
-    "cohesion": (COHESION_MODELS, ()),
-    "rolling_friction": (ROLLING_MODELS, ()),
-    "surface": (("default",), ()),
-}
 _TYPE_DEFAULTS = {"tangential": "history", "cohesion": "off", "rolling_friction": "off",
                   "surface": "default"}
+_SLOT_OF = {"tangential": "tangential", "cohesion": "cohesion",
+            "rolling_friction": "rolling_friction"}
 
-# keyword -> (allowed values, (model type, names of that type that accept it)).
-# disableTangentialWhenBonded is a tangential-model keyword (contact-models.md section 5); every
-# tangential model takes it, so it is listed with the normal models like disableNormalWhenBonded.
-_KEYWORDS: dict[str, tuple[tuple[str, ...], tuple[str, tuple[str, ...]]]] = {
-    "tangential_damping": (_ON_OFF, ("normal", NORMAL_MODELS)),
-    "limitForce": (_ON_OFF, ("normal", ("hooke", "hertz"))),
-    "frictionLimit": (_FRICTION_LIMITS, ("normal", _JKR_MODELS)),
-    "breakAt": (_BREAK_AT, ("normal", ("jkr/general",))),
-    "disableNormalWhenBonded": (_ON_OFF, ("normal", NORMAL_MODELS)),
-    "disableTangentialWhenBonded": (_ON_OFF, ("normal", NORMAL_MODELS)),
-    "tangential_reduce": (_ON_OFF, ("cohesion", _SJKR_MODELS)),
-    "stressBreak": (_ON_OFF, ("cohesion", ("bond",))),
-    "createBondAlways": (_ON_OFF, ("cohesion", ("bond",))),
-    "dampingBond": (_ON_OFF, ("cohesion", ("bond",))),
-    "tensionStress": (_ON_OFF, ("cohesion", ("bond",))),
-    "compressionStress": (_ON_OFF, ("cohesion", ("bond",))),
-    "shearStress": (_ON_OFF, ("cohesion", ("bond",))),
-    "normalTorqueStress": (_ON_OFF, ("cohesion", ("bond",))),
-    "shearTorqueStress": (_ON_OFF, ("cohesion", ("bond",))),
-}
-# on/off keyword -> ContactModel field
-_FLAGS = {
-    "tangential_damping": "tangential_damping", "limitForce": "limit_force",
-    "disableNormalWhenBonded": "disable_normal_when_bonded",
-    "disableTangentialWhenBonded": "disable_tangential_when_bonded",
-    "tangential_reduce": "tangential_reduce", "stressBreak": "stress_break",
-    "createBondAlways": "create_bond_always", "dampingBond": "damping_bond",
-    "tensionStress": "tension_stress", "compressionStress": "compression_stress",
-    "shearStress": "shear_stress", "normalTorqueStress": "normal_torque_stress",
-    "shearTorqueStress": "shear_torque_stress",
-}
+
+def _model_types() -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]:
+    """model type -> (names available now, names recognised but coming in a later release)."""
+    types = {kind: (registry.names(slot), ()) for kind, slot in _SLOT_OF.items()}
+    types["surface"] = (("default",), ())
+    return types
+
+
+def _keywords() -> dict[str, tuple[tuple[str, ...], tuple[str, tuple[str, ...]], str]]:
+    """keyword -> (allowed values, (model type, names of that type that accept it), field),
+    from the declarations (a keyword several models declare is accepted by each of them)."""
+    out: dict = {}
+    for decl in registry.all_models():
+        for kw in decl.keywords:
+            values, (kind, names), fld = out.get(kw.name, (kw.values, (decl.slot, ()), kw.field))
+            out[kw.name] = (values, (kind, names + (decl.name,)), fld)
+    return out
+
+
+# on/off keyword -> ContactModel field (the built-in models' keywords)
+_FLAGS = {k: fld for k, (values, _, fld) in _keywords().items()
+          if fld and values == _ON_OFF}
 _BOND_FLAGS = ("stressBreak", "createBondAlways", "dampingBond", "tensionStress",
                "compressionStress", "shearStress", "normalTorqueStress", "shearTorqueStress")
 
@@ -71,18 +60,19 @@ _CUTS_ADHESION = ("clamping the normal force at zero would cut the adhesive (att
 _JKR_HAS_COHESION = ("the jkr models carry their own adhesion (there cohesionEnergyDensity is the "
                      "JKR surface energy)")
 
-BOND_DAMPING_PROPERTIES = ("dampingNormalForceBond", "dampingTangentialForceBond",
-                           "dampingNormalTorqueBond", "dampingTangentialTorqueBond")
+
 
 
 def _accepts(owner: tuple[str, tuple[str, ...]], normal: str, chosen: dict[str, str]) -> bool:
+    """Whether the chosen models include one that declares the keyword of ``owner``."""
     kind, names = owner
     return (normal if kind == "normal" else chosen.get(kind, _TYPE_DEFAULTS[kind])) in names
 
 
 def _accepted_keywords(normal: str, chosen: dict[str, str] | None = None) -> list[str]:
     chosen = chosen or {}
-    return sorted(k for k, (_, owner) in _KEYWORDS.items() if _accepts(owner, normal, chosen))
+    return sorted(k for k, (_, owner, _f) in _keywords().items()
+                  if _accepts(owner, normal, chosen))
 
 
 def _owner_text(owner: tuple[str, tuple[str, ...]]) -> str:
@@ -118,17 +108,26 @@ class ContactModel:
     shear_stress: bool = True
     normal_torque_stress: bool = True
     shear_torque_stress: bool = True
+    # (keyword, value) of settings declared by models without a field here (declare.Keyword)
+    options: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
         # Also guards direct construction from Python, which bypasses parse_model.
-        if self.normal not in NORMAL_MODELS:
-            raise unknown("normal model", self.normal, NORMAL_MODELS)
-        if self.tangential not in TANGENTIAL_MODELS:
-            raise unknown("tangential model", self.tangential, TANGENTIAL_MODELS)
-        if self.rolling not in ROLLING_MODELS:
-            raise unknown("rolling_friction model", self.rolling, ROLLING_MODELS)
-        if self.cohesion not in COHESION_MODELS:
-            raise unknown("cohesion model", self.cohesion, COHESION_MODELS)
+        for decl_slot, name in (("normal", self.normal), ("tangential", self.tangential),
+                                ("rolling_friction", self.rolling), ("cohesion", self.cohesion)):
+            registry.get(decl_slot, name)
+        keywords = _keywords()
+        for key, value in self.options:
+            if key not in keywords or keywords[key][2]:
+                raise InputError(f"'{key}' is not a setting of a model without its own field",
+                                 token=key)
+            values, owner, _ = keywords[key]
+            if not _accepts(owner, self.normal, self.chosen_types):
+                raise InputError(f"keyword '{key}' is not accepted by model {self.normal}: it is "
+                                 f"a setting of {_owner_text(owner)}", token=key, suggestion="")
+            if value not in values:
+                raise InputError(f"bad value '{value}' for keyword '{key}'", token=value,
+                                 allowed=values)
         if self.friction_limit is None:
             default = "thornton" if self.normal == "jkr/general" else "hertz"
             object.__setattr__(self, "friction_limit", default)
@@ -187,14 +186,25 @@ class ContactModel:
         for key in ("tangential_reduce",) + _BOND_FLAGS:
             values[key] = _ON_OFF[getattr(self, _FLAGS[key])]
         chosen = self.chosen_types
+        keywords = _keywords()
         settings = [f"{k} {v}" for k, v in values.items()
-                    if _accepts(_KEYWORDS[k][1], self.normal, chosen)]
+                    if _accepts(keywords[k][1], self.normal, chosen)]
+        settings += [f"{k} {v}" for k, v in self.option_values().items()]
         types = [f"tangential {self.tangential}"]
         if self.cohesion != "off":
             types.append(f"cohesion {self.cohesion}")
         if self.rolling != "off":
             types.append(f"rolling_friction {self.rolling}")
         return f"model {self.normal} {' '.join(types)} settings " + " ".join(settings)
+
+    def option_values(self) -> dict[str, str]:
+        """The settings of the chosen models declared without a field: given or default."""
+        given = dict(self.options)
+        return {kw.name: given.get(kw.name, kw.default) for decl in registry.chosen(self)
+                for kw in decl.keywords if not kw.field}
+
+    def option(self, key: str) -> str:
+        return self.option_values()[key]
 
     def bond_properties(self) -> list[str]:
         """Material properties ``cohesion bond`` needs with these settings (spec §7)."""
@@ -219,16 +229,11 @@ class ContactModel:
     def required_properties(self) -> list[tuple[str, str]]:
         """(material property, who needs it). The jkr cohesion input is either of
         :meth:`adhesion_property_names`, so it is not listed here."""
-        by_normal = f"normal model {self.normal}"
-        needed = [(p, by_normal) for p in
-                  ("youngsModulus", "poissonsRatio", "coefficientRestitution")]
-        if self.normal == "hooke":
-            needed.append(("characteristicVelocity", by_normal))
-        needed.append(("coefficientFriction", f"tangential model {self.tangential}"))
-        if self.rolling != "off":
-            needed.append(("coefficientRollingFriction", f"rolling_friction {self.rolling}"))
-        if self.cohesion in _SJKR_MODELS:
-            needed.append(("cohesionEnergyDensity", f"cohesion model {self.cohesion}"))
+        needed = []
+        for decl in registry.chosen(self):
+            who = (f"{decl.slot} {decl.name}" if decl.slot == "rolling_friction"
+                   else f"{decl.slot} model {decl.name}")
+            needed += [(p.name, who) for p in decl.properties if p.required]
         who = self.bond_needed_by() if self.cohesion == "bond" else ""
         needed += [(p, who) for p in self.bond_properties()]
         return needed
@@ -239,7 +244,7 @@ class ContactModel:
 
 
 def _check_model_type(kind: str, name: str) -> None:
-    available, later = _MODEL_TYPES[kind]
+    available, later = _model_types()[kind]
     if name in later:
         raise InputError(f"{kind} model '{name}' is not available yet in this version of jkrdem",
                          token=name, allowed=available)
@@ -255,21 +260,23 @@ def _settings(normal: str, chosen: dict[str, str], toks: list[str],
     accept."""
     model = f"model {normal}"
     allowed = _accepted_keywords(normal, chosen)
+    keywords = _keywords()
+    types = _model_types()
     given: dict[str, str] = {}
     i = start
     while i < len(toks):
         key = toks[i]
-        if key in _MODEL_TYPES:
+        if key in types:
             raise InputError(f"model type '{key}' must come before the settings of {model}",
                              token=key)
         if key == "settings":
             raise InputError("'settings' may appear only once, right after the model types",
                              token=key)
-        if key in NORMAL_MODELS:
+        if key in registry.names("normal"):
             raise InputError(f"a second normal model '{key}' after {model}", token=key)
-        if key not in _KEYWORDS:
+        if key not in keywords:
             raise InputError(f"unknown keyword '{key}' for {model}", token=key, allowed=allowed)
-        values, owner = _KEYWORDS[key]
+        values, owner, _ = keywords[key]
         if not _accepts(owner, normal, chosen):
             if key == "limitForce":
                 why = _CUTS_ADHESION
@@ -304,21 +311,22 @@ def parse_model(tokens: str | Sequence[str]) -> ContactModel:
         first = toks[0] if toks else None
         raise InputError("the contact model must start with the word 'model'", token=first,
                          suggestion="model" if first and first.lower() == "model" else None)
+    normals = registry.names("normal")
     if len(toks) < 2:
-        raise InputError("'model' needs a normal model name", token="model",
-                         allowed=NORMAL_MODELS)
+        raise InputError("'model' needs a normal model name", token="model", allowed=normals)
     normal = toks[1]
-    if normal not in NORMAL_MODELS:
-        raise unknown("normal model", normal, NORMAL_MODELS)
+    if normal not in normals:
+        raise unknown("normal model", normal, normals)
+    types = _model_types()
     chosen: dict[str, str] = {}
     i = 2
-    while i < len(toks) and toks[i] in _MODEL_TYPES:
+    while i < len(toks) and toks[i] in types:
         kind = toks[i]
         if kind in chosen:
             raise InputError(f"model type '{kind}' given twice", token=kind)
         if i + 1 >= len(toks):
             raise InputError(f"model type '{kind}' needs a model name", token=kind,
-                             allowed=_MODEL_TYPES[kind][0])
+                             allowed=types[kind][0])
         _check_model_type(kind, toks[i + 1])
         chosen[kind] = toks[i + 1]
         i += 2
@@ -331,11 +339,14 @@ def parse_model(tokens: str | Sequence[str]) -> ContactModel:
     kwargs: dict = {"tangential": chosen.get("tangential", "history"),
                     "cohesion": chosen.get("cohesion", "off"),
                     "rolling": chosen.get("rolling_friction", "off")}
-    for key, field in _FLAGS.items():
-        if key in given:
-            kwargs[field] = given[key] == "on"
-    if "frictionLimit" in given:
-        kwargs["friction_limit"] = given["frictionLimit"]
-    if "breakAt" in given:
-        kwargs["break_at"] = given["breakAt"]
-    return ContactModel(normal, **kwargs)
+    keywords = _keywords()
+    options = []
+    for key, value in given.items():
+        fld = keywords[key][2]
+        if not fld:
+            options.append((key, value))
+        elif key in _FLAGS:
+            kwargs[fld] = value == "on"
+        else:
+            kwargs[fld] = value
+    return ContactModel(normal, options=tuple(options), **kwargs)

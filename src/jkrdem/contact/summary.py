@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 
-from . import coefficients as C
+from . import coefficients as C, registry
 from .model import ContactModel
-from .table import critical_overlap
 
 
 def rayleigh_time(radius: float, density: float, E: float, nu: float) -> float:
@@ -38,20 +37,10 @@ def _r_star(ri: float, rj: float) -> float:
 
 
 def _line(label: str, model: ContactModel, c: np.ndarray, R: float) -> str:
+    """E*, then what each chosen sub-model says about its own numbers (``SubModel.summary``)."""
     text = f"{label} ({model.normal}): E* = {c[C.E_STAR]:.6g}"
-    if model.is_jkr:
-        w = c[C.W]
-        fc = 1.5 * math.pi * w * R
-        a0 = (9.0 * math.pi * w * R * R / (2.0 * c[C.E_STAR])) ** (1.0 / 3.0)
-        text += (f", w = {w:.6g}; for R* = {R:.4g}: F_c = {fc:.6g}, a_0 = {a0:.6g}, "
-                 f"delta_c = {critical_overlap(c, R):.6g}")
-    if model.rolling != "off":
-        text += f"; rolling_friction {model.rolling}: mu_r = {c[C.MU_R]:.6g}"
-    if model.cohesion in ("sjkr", "sjkr2"):
-        text += f"; cohesion {model.cohesion}: k = {c[C.COH_K]:.6g} (energy/length^3)"
-    if model.cohesion == "bond" and c[C.B_LAMBDA] > 0.0 and not label.startswith("wall"):
-        text += (f"; bond: r_b = {c[C.B_LAMBDA]:.4g} x min radius, forms below centre distance "
-                 f"{c[C.B_CREATE]:.6g}, breaks beyond {c[C.B_DMAX]:.6g}"
-                 + (f" or at sigma > {c[C.B_SIGMA]:.6g}, tau > {c[C.B_TAU]:.6g}"
-                    if c[C.B_STRESS] else ""))
+    wall = label.startswith("wall")
+    for decl in registry.chosen(model):
+        if decl.summary is not None:
+            text += decl.summary(c, R, wall)
     return text

@@ -11,7 +11,7 @@ import numpy as np
 from numba import njit
 
 from jkrdem.contact.history import ACTIVE
-from jkrdem.contact.kernel_template import _contact_core
+from jkrdem.contact.kernel_template import BEYOND, _contact_core, cohesion_near
 
 # --- wall kernels (appended by the composer) ---
 # One compiled (not inlined) copy of the contact law for every wall kernel: it is compiled once
@@ -58,7 +58,7 @@ def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, para
         p0, p1, p2 = params[w, 0], params[w, 1], params[w, 2]
         u0, u1, u2 = wall_v[w, 0], wall_v[w, 1], wall_v[w, 2]
         k = 0
-        if kind == PLANE:
+        if kind == PLANE and not BEYOND:
             # the few particles near a plane (or still in contact with it) listed first by a
             # loop without branches: most of a box's particles are far from each wall, and a
             # branch per particle and wall cost more than the contacts (a third of the walls'
@@ -67,6 +67,8 @@ def _primitive_chunk(i0, i1, x, v, omega, radius, mass, ptype, shape, axis, para
                 near[k] = i
                 k += (abs(x[i, ax] - p0) < radius[i]) | (hist[i, ACTIVE] != 0.0)
         else:
+            # cylinders, and planes with a beyond-contact model (whose reach the contact's own
+            # test below applies): every particle
             for i in range(i0, i1):
                 near[k] = i
                 k += 1
@@ -85,7 +87,11 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1,
     if shape == PLANE:
         d = x[i, axis] - p0
         if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
-            return      # decided before any row views are made: most particles are far away
+            # decided before any row views are made: most particles are far away
+            if not BEYOND:
+                return
+            if not cohesion_near(d * d, ri, 0.0, hist[i], coef[ptype[i] - 1, wall_type - 1]):
+                return
         sign = 1.0 if d >= 0.0 else -1.0
         nx = sign if axis == 0 else 0.0
         ny = sign if axis == 1 else 0.0
@@ -98,7 +104,10 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1,
         rho = math.sqrt(q1 * q1 + q2 * q2)
         d = p0 - rho            # > 0 inside
         if abs(d) >= ri and hist[i, ACTIVE] == 0.0:
-            return
+            if not BEYOND:
+                return
+            if not cohesion_near(d * d, ri, 0.0, hist[i], coef[ptype[i] - 1, wall_type - 1]):
+                return
         # unit normal from the wall to the particle: towards the axis inside, away outside
         sign = -1.0 if d >= 0.0 else 1.0
         rinv = 1.0 / max(rho, 1e-300)
@@ -165,7 +174,7 @@ def _mesh_chunk(i0, i1, x, v, omega, radius, mass, ptype, cand_start, cand_tri, 
             _fill1(force_tri[i], 0)
             continue    # slots fill from the front: no candidates and no history
         ri = radius[i]
-        nk = _potential_contacts(x[i], ri, c0, c1, cand_tri, tris, reach, slot_tri[i],
+        nk = _potential_contacts(x[i], ri, c0, c1, cand_tri, tris, reach, slot_tri[i], BEYOND,
                                  kt, kq, kd, kf)
         nk = _one_contact_per_point(x[i], ri, nk, tris, tri_normal, kt, kq, kd, kf, keep, nrm)
         _match_slots(nk, kt, nrm, slot_tri[i], slot_n[i], claimed, src)

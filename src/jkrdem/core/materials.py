@@ -15,57 +15,36 @@ import numpy as np
 from .errors import InputError, PhysicsError, unknown
 from .units import UnitSystem, get_units
 
-PROPERTIES: dict[str, str] = {
-    "youngsModulus": "peratomtype",
-    "poissonsRatio": "peratomtype",
-    "coefficientRestitution": "peratomtypepair",
-    "coefficientFriction": "peratomtypepair",
-    "coefficientRollingFriction": "peratomtypepair",
-    "cohesionEnergyDensity": "peratomtypepair",
-    "workOfAdhesion": "peratomtypepair",
-    "characteristicVelocity": "scalar",
-    # cohesion bond (contact-models.md §7, names as LIGGGHTS-INL)
-    "radiusMultiplierBond": "peratomtypepair",
-    "normalBondStiffnessPerUnitArea": "peratomtypepair",
-    "tangentialBondStiffnessPerUnitArea": "peratomtypepair",
-    "maxDistanceBond": "peratomtypepair",
-    "maxSigmaBond": "peratomtypepair",
-    "maxTauBond": "peratomtypepair",
-    "createDistanceBond": "peratomtypepair",
-    "tsCreateBond": "scalar",
-    "dampingNormalForceBond": "peratomtypepair",
-    "dampingTangentialForceBond": "peratomtypepair",
-    "dampingNormalTorqueBond": "peratomtypepair",
-    "dampingTangentialTorqueBond": "peratomtypepair",
-}
+# name -> shape, and name -> (lower, lower inclusive, upper, upper inclusive): filled by the
+# contact sub-models' declarations (contact/registry.py registers each model's properties here),
+# so a new model brings its own properties and ranges without an edit to this file.
+PROPERTIES: dict[str, str] = {}
+_RANGES: dict[str, tuple[float, bool, float, bool]] = {}
+_DECLARED_BY: dict[str, str] = {}
+
+
+def declare_property(name: str, kind: str, range_: tuple[float, bool, float, bool],
+                     who: str) -> None:
+    """Make ``name`` a material property of shape ``kind`` (peratomtype, peratomtypepair or
+    scalar) and allowed range ``range_``; several models may declare one property alike."""
+    range_ = tuple(range_)
+    if name in PROPERTIES:
+        if (PROPERTIES[name], _RANGES[name]) != (kind, range_):
+            raise TypeError(f"{who} declares material property {name} as {kind} {range_}, "
+                            f"{_DECLARED_BY[name]} as {PROPERTIES[name]} {_RANGES[name]}")
+        return
+    PROPERTIES[name] = kind
+    _RANGES[name] = range_
+    _DECLARED_BY[name] = who
+
+
+def forget_property(name: str) -> None:
+    """Undo ``declare_property`` (the contact registry's ``unregister``)."""
+    for table in (PROPERTIES, _RANGES, _DECLARED_BY):
+        table.pop(name, None)
+
 
 ALIASES: dict[str, str] = {"cohesionEnergySurfaceDensity": "cohesionEnergyDensity"}
-
-# (lower, lower inclusive, upper, upper inclusive). LIGGGHTS refuses e <= 0.05 because the
-# damping coefficient grows without bound as e -> 0.
-_RANGES: dict[str, tuple[float, bool, float, bool]] = {
-    "youngsModulus": (0.0, False, math.inf, False),
-    "poissonsRatio": (-1.0, False, 0.5, False),
-    "coefficientRestitution": (0.05, False, 1.0, True),
-    "coefficientFriction": (0.0, True, math.inf, False),
-    "coefficientRollingFriction": (0.0, True, math.inf, False),
-    "cohesionEnergyDensity": (0.0, True, math.inf, False),
-    "workOfAdhesion": (0.0, True, math.inf, False),
-    "characteristicVelocity": (0.0, False, math.inf, False),
-    "radiusMultiplierBond": (0.0, True, math.inf, False),
-    "normalBondStiffnessPerUnitArea": (0.0, True, math.inf, False),
-    "tangentialBondStiffnessPerUnitArea": (0.0, True, math.inf, False),
-    "maxDistanceBond": (0.0, False, math.inf, False),
-    "maxSigmaBond": (0.0, False, math.inf, False),
-    "maxTauBond": (0.0, False, math.inf, False),
-    "createDistanceBond": (0.0, True, math.inf, False),
-    "tsCreateBond": (0.0, True, math.inf, False),
-    # LIGGGHTS-INL: a damping fraction of the load, 0 to 1
-    "dampingNormalForceBond": (0.0, True, 1.0, True),
-    "dampingTangentialForceBond": (0.0, True, 1.0, True),
-    "dampingNormalTorqueBond": (0.0, True, 1.0, True),
-    "dampingTangentialTorqueBond": (0.0, True, 1.0, True),
-}
 
 _SYMMETRY_RTOL = 1e-12
 

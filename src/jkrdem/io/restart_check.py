@@ -456,8 +456,11 @@ def _materials(c: _Check, g: Group, r) -> None:
 
 
 def _neighbor(c: _Check, g: Group, r) -> None:
+    from ..contact import registry
     from ..contact.history import BASE_LEN, HIST_LEN
     from ..neighbor.collections import CollectionSpec
+    # the widest row any registered sub-model declares (a new cohesion model may exceed bonds')
+    HIST_LEN = max([HIST_LEN] + [d.row_length for d in registry.all_models()])  # noqa: N806
     r.nl_scalars = {}
     for key, (kind, lo) in NEIGHBOR_SCALARS.items():
         if key == "skin" or key in g.attrs:

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..contact import drivers, precompile
+from ..contact import drivers, precompile, registry
 from ..contact.compose import compose_model
 from ..contact.history import ACTIVE, row_length
 from ..contact.model import ContactModel, parse_model
@@ -23,12 +23,16 @@ CYLINDERS = {"xcylinder": 0, "ycylinder": 1, "zcylinder": 2}
 
 
 def wall_model(model: ContactModel | str, wall_id: str) -> ContactModel:
-    """The wall's contact model; bonds form between particles only, so a wall refuses them."""
+    """The wall's contact model, refused when a chosen sub-model declares no wall support
+    (``cohesion bond``: bonds form between particles only)."""
     model = parse_model(model) if isinstance(model, str) else model
-    if model.cohesion == "bond":
-        raise InputError(f"wall {wall_id}: 'cohesion bond' acts between particles only; give the "
-                         "wall the model without it (walls never bond)", token="bond",
-                         allowed=["off", "sjkr", "sjkr2"])
+    for decl in registry.chosen(model):
+        if not decl.walls:
+            allowed = [n for n in registry.names(decl.slot) if registry.get(decl.slot, n).walls]
+            raise InputError(f"wall {wall_id}: '{decl.slot} {decl.name}' acts between particles "
+                             "only; give the wall the model without it"
+                             + (" (walls never bond)" if decl.name == "bond" else ""),
+                             token=decl.name, allowed=allowed)
     return model
 
 

@@ -11,3 +11,13 @@ plug any of them in:
 ``COHESION`` says whether ``force`` adds anything, ``BOND`` whether the model has bonds; the
 kernels test these compile-time constants, so a model without them pays nothing.
 """
+from ..coefficients import COH_K
+from ..declare import Keyword
+
+TANGENTIAL_REDUCE = Keyword("tangential_reduce", ("off", "on"), "off", "tangential_reduce")
+
+
+def sjkr_summary(name: str):
+    def line(c, R, wall):
+        return f"; cohesion {name}: k = {c[COH_K]:.6g} (energy/length^3)"
+    return line

@@ -52,13 +52,16 @@ from ..coefficients import (B_COMPRESSION, B_CREATE, B_DAMP_FN, B_DAMP_FT, B_DAM
                             B_TAU, B_TENSION, B_TTORQUE)
 from ..history import (ACTIVE, BFT0, BFT1, BFT2, BOND as BOND_COL, BOND_L0, BTN0, BTN1, BTN2,
                        BTT0, BTT1, BTT2, HIST_LEN, SUPPRESS)
+from .. import fills
+from ..declare import Keyword, Property, SubModel
+from ._nobond import BEYOND, apart, near  # noqa: F401
 
 COHESION = False
 BOND = True
 
 
 @njit(cache=True, inline="always")
-def force(delta, r, ri, rj, R, c):
+def force(delta, r, ri, rj, R, c, h, update):
     return 0.0
 
 
@@ -191,3 +194,44 @@ def bond(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2
     return (True, fx + ft0, fy + ft1, fz + ft2,
             -ci * cx + mx, -ci * cy + my, -ci * cz + mz,
             -cj * cx - mx, -cj * cy - my, -cj * cz - mz)
+
+
+def _reach(c, r_star, touch):
+    """The larger of the creation and the break distance less the touching distance."""
+    if c[B_LAMBDA] <= 0.0:
+        return 0.0
+    return max(c[B_CREATE], c[B_DMAX]) - touch
+
+
+def _summary(c, R, wall):
+    if wall or c[B_LAMBDA] <= 0.0:
+        return ""
+    return (f"; bond: r_b = {c[B_LAMBDA]:.4g} x min radius, forms below centre distance "
+            f"{c[B_CREATE]:.6g}, breaks beyond {c[B_DMAX]:.6g}"
+            + (f" or at sigma > {c[B_SIGMA]:.6g}, tau > {c[B_TAU]:.6g}" if c[B_STRESS] else ""))
+
+
+_ON_OFF = ("off", "on")
+_PAIR = "peratomtypepair"
+DECLARATION = SubModel(
+    "cohesion", "bond", __name__,
+    keywords=tuple(Keyword(k, _ON_OFF, d, f) for k, d, f in (
+        ("stressBreak", "off", "stress_break"), ("createBondAlways", "off", "create_bond_always"),
+        ("dampingBond", "on", "damping_bond"), ("tensionStress", "on", "tension_stress"),
+        ("compressionStress", "on", "compression_stress"), ("shearStress", "on", "shear_stress"),
+        ("normalTorqueStress", "on", "normal_torque_stress"),
+        ("shearTorqueStress", "on", "shear_torque_stress"))),
+    # which of these are needed depends on the settings (ContactModel.bond_properties)
+    properties=tuple(Property(n, _PAIR, 0.0, True, required=False) for n in (
+        "radiusMultiplierBond", "normalBondStiffnessPerUnitArea",
+        "tangentialBondStiffnessPerUnitArea", "createDistanceBond"))
+    + tuple(Property(n, _PAIR, 0.0, False, required=False)
+            for n in ("maxDistanceBond", "maxSigmaBond", "maxTauBond"))
+    + (Property("tsCreateBond", "scalar", 0.0, True, required=False),)
+    # LIGGGHTS-INL: a damping fraction of the load, 0 to 1
+    + tuple(Property(n, _PAIR, 0.0, True, 1.0, True, required=False)
+            for n in fills.BOND_DAMPING_PROPERTIES),
+    history=("BOND_COL", "BOND_L0", "BFT0", "BFT1", "BFT2", "BTN0", "BTN1", "BTN2", "BTT0", "BTT1",
+             "BTT2"),
+    writes=("SUPPRESS",), reach=_reach, walls=False, fill=fills.bond, summary=_summary,
+    coarse_graining=False)

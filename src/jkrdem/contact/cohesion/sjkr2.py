@@ -12,14 +12,24 @@ import math
 from numba import njit
 
 from ..coefficients import COH_K
-from ._nobond import bond  # noqa: F401
+from .. import fills
+from ..declare import Property, SubModel
+from . import TANGENTIAL_REDUCE, sjkr_summary
+from ._nobond import BEYOND, apart, bond, near  # noqa: F401
 
 COHESION = True
 BOND = False
 
 
 @njit(cache=True, inline="always")
-def force(delta, r, ri, rj, R, c):
+def force(delta, r, ri, rj, R, c, h, update):
     if rj == 0.0:
         return -c[COH_K] * 2.0 * math.pi * ri * delta
     return -c[COH_K] * 2.0 * math.pi * delta * 2.0 * R
+
+
+DECLARATION = SubModel(
+    "cohesion", "sjkr2", __name__, keywords=(TANGENTIAL_REDUCE,),
+    properties=(Property("cohesionEnergyDensity", "peratomtypepair", units="energy/area",
+                         required=True),),
+    fill=fills.sjkr, summary=sjkr_summary("sjkr2"), coarse_graining=False)

@@ -11,6 +11,9 @@ import math
 from numba import njit
 
 from ..coefficients import BETA, E_STAR, G_STAR, GT_GN, LIMIT_FORCE, SQRT_5_6, TDAMP
+from .. import fills
+from ..declare import SubModel
+from . import COMMON_KEYWORDS, ELASTIC, LIMIT_FORCE as LIMIT_KEYWORD
 
 
 @njit(cache=True, inline="always")
@@ -53,3 +56,8 @@ def tangential_coefficients(delta, a, R, m, c):
 def spring_force(delta, a, R, m, c):
     # k_n δ = (4/3)E*·sqrt(R*δ)·δ, a = sqrt(R*δ)
     return (4.0 / 3.0) * c[E_STAR] * a * delta
+
+
+DECLARATION = SubModel(
+    "normal", "hertz", __name__, keywords=COMMON_KEYWORDS + (LIMIT_KEYWORD,), properties=ELASTIC,
+    fill=fills.elastic)

@@ -10,6 +10,9 @@ import math
 from numba import njit
 
 from ..coefficients import E_STAR, HOOKE_DAMP, LIMIT_FORCE, TDAMP, V_CHAR
+from .. import fills
+from ..declare import Property, SubModel
+from . import COMMON_KEYWORDS, ELASTIC, LIMIT_FORCE as LIMIT_KEYWORD
 
 
 @njit(cache=True, inline="always")
@@ -53,3 +56,10 @@ def tangential_coefficients(delta, a, R, m, c):
 @njit(cache=True, inline="always")
 def spring_force(delta, a, R, m, c):
     return _stiffness(R, m, c) * delta
+
+
+DECLARATION = SubModel(
+    "normal", "hooke", __name__, keywords=COMMON_KEYWORDS + (LIMIT_KEYWORD,),
+    properties=ELASTIC + (Property("characteristicVelocity", "scalar", 0.0, False,
+                                   units="velocity"),),
+    fill=fills.hooke)

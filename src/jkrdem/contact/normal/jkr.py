@@ -24,6 +24,9 @@ import math
 from numba import njit
 
 from ..coefficients import BETA, C_JKR, E_STAR, G_STAR, SQRT_5_6, TDAMP, THORNTON, W
+from .. import fills
+from ..declare import SubModel
+from . import ADHESION, COMMON_KEYWORDS, ELASTIC, friction_limit, jkr_summary
 
 _MAX_NEWTON = 60
 
@@ -110,3 +113,8 @@ def spring_force(delta, a, R, m, c):
     if delta <= 0.0:
         return 0.0
     return (4.0 / 3.0) * c[E_STAR] * math.sqrt(R * delta) * delta
+
+
+DECLARATION = SubModel(
+    "normal", "jkr", __name__, keywords=COMMON_KEYWORDS + (friction_limit("hertz"),),
+    properties=ELASTIC + ADHESION, fill=fills.jkr, summary=jkr_summary)

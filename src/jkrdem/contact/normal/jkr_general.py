@@ -21,6 +21,10 @@ from numba import njit
 
 from ..coefficients import BETA, BREAK_RATIO, C_JKR, E_STAR, SQRT_5_6, TDAMP, G_STAR
 from .jkr import coulomb_force, critical_overlap, elastic_force, spring_force, sqrt_contact_radius  # noqa: F401
+from .. import fills
+from ..declare import Keyword, SubModel
+from . import (ADHESION, COMMON_KEYWORDS, ELASTIC, critical_overlap as py_critical_overlap,
+               friction_limit, jkr_summary)
 
 
 @njit(cache=True, inline="always")
@@ -60,3 +64,15 @@ def tangential_coefficients(delta, a, R, m, c):
     if delta <= 0.0:
         return kt, 0.0
     return kt, -2.0 * SQRT_5_6 * c[BETA] * math.sqrt(kt * m) * c[TDAMP]
+
+
+def _reach(c, r_star, touch):
+    """The neck: a contact persists to δ = −BREAK_RATIO·δ_c (δ_c grows with R*)."""
+    return c[BREAK_RATIO] * py_critical_overlap(c, r_star)
+
+
+DECLARATION = SubModel(
+    "normal", "jkr/general", __name__,
+    keywords=COMMON_KEYWORDS + (friction_limit("thornton"),
+                                Keyword("breakAt", ("critical", "pulloff"), "critical", "break_at")),
+    properties=ELASTIC + ADHESION, fill=fills.jkr, summary=jkr_summary, reach=_reach)

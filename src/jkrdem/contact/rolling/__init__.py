@@ -11,3 +11,13 @@ k_n δ, ``fn_c`` the force it hands to friction, ``kt`` the tangential stiffness
 The partner gets −τ_r. ``ROLLING`` says whether the model adds anything (the core skips the
 call entirely when not), ``SPRING`` whether it keeps the spring torque in the history.
 """
+from ..coefficients import MU_R
+from ..declare import Property
+
+ROLLING_MU = Property("coefficientRollingFriction", "peratomtypepair")
+
+
+def rolling_summary(name: str):
+    def line(c, R, wall):
+        return f"; rolling_friction {name}: mu_r = {c[MU_R]:.6g}"
+    return line

@@ -15,6 +15,9 @@ import math
 from numba import njit
 
 from ..coefficients import MU_R
+from .. import fills
+from ..declare import SubModel
+from . import ROLLING_MU, rolling_summary
 
 ROLLING = True
 SPRING = False
@@ -27,3 +30,8 @@ def torque(m0, m1, m2, wr0, wr1, wr2, n0, n1, n2, f_spring, fn_c, kt, R, c, dt, 
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     s = -c[MU_R] * f_spring * R / w
     return s * wr0, s * wr1, s * wr2, 0.0, 0.0, 0.0
+
+
+DECLARATION = SubModel(
+    "rolling_friction", "cdt", __name__, properties=(ROLLING_MU,), fill=fills.rolling,
+    summary=rolling_summary("cdt"), coarse_graining=False)

@@ -14,6 +14,9 @@ import math
 from numba import njit
 
 from ..coefficients import MU_R
+from .. import fills
+from ..declare import SubModel
+from . import ROLLING_MU, rolling_summary
 
 ROLLING = True
 SPRING = True
@@ -33,3 +36,8 @@ def torque(m0, m1, m2, wr0, wr1, wr2, n0, n1, n2, f_spring, fn_c, kt, R, c, dt, 
         s = cap / mag
         m0, m1, m2 = m0 * s, m1 * s, m2 * s
     return m0, m1, m2, m0, m1, m2
+
+
+DECLARATION = SubModel(
+    "rolling_friction", "epsd2", __name__, properties=(ROLLING_MU,), fill=fills.rolling,
+    summary=rolling_summary("epsd2"), coarse_graining=False, history=("MR0", "MR1", "MR2"))

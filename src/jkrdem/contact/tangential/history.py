@@ -12,6 +12,9 @@ import math
 
 from numba import njit
 
+from .. import fills
+from ..declare import Property, SubModel
+
 
 @njit(cache=True, inline="always")
 def force(xi0, xi1, xi2, vt0, vt1, vt2, n0, n1, n2, kt, gamma_t, mu, fn_c, dt, update):
@@ -35,3 +38,8 @@ def force(xi0, xi1, xi2, vt0, vt1, vt2, n0, n1, n2, kt, gamma_t, mu, fn_c, dt, u
             xi0, xi1, xi2 = -ft0 / kt, -ft1 / kt, -ft2 / kt
         return ft0, ft1, ft2, xi0, xi1, xi2
     return (fs0 - gamma_t * vt0, fs1 - gamma_t * vt1, fs2 - gamma_t * vt2, xi0, xi1, xi2)
+
+
+DECLARATION = SubModel(
+    "tangential", "history", __name__,
+    properties=(Property("coefficientFriction", "peratomtypepair"),), fill=fills.friction)

@@ -8,6 +8,9 @@ import math
 
 from numba import njit
 
+from .. import fills
+from ..declare import Property, SubModel
+
 
 @njit(cache=True, inline="always")
 def force(xi0, xi1, xi2, vt0, vt1, vt2, n0, n1, n2, kt, gamma_t, mu, fn_c, dt, update):
@@ -16,3 +19,8 @@ def force(xi0, xi1, xi2, vt0, vt1, vt2, n0, n1, n2, kt, gamma_t, mu, fn_c, dt, u
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     mag = min(mu * abs(fn_c), gamma_t * vt) / vt
     return -mag * vt0, -mag * vt1, -mag * vt2, 0.0, 0.0, 0.0
+
+
+DECLARATION = SubModel(
+    "tangential", "no_history", __name__,
+    properties=(Property("coefficientFriction", "peratomtypepair"),), fill=fills.friction)
