@@ -98,6 +98,8 @@ class SubModel:
     fill: Callable | None = None
     summary: Callable | None = None
     coarse_graining: bool = True      # has a known coarse-graining scaling (spec §8)
+    # (slot, names, why): model choices of another slot this model cannot be combined with
+    refuses: tuple[tuple[str, tuple[str, ...], str], ...] = ()
     history_columns: dict = field(default_factory=dict, compare=False)
     coef_columns: dict = field(default_factory=dict, compare=False)
 

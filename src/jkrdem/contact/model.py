@@ -20,7 +20,6 @@ TANGENTIAL_MODELS = registry.names("tangential")
 COHESION_MODELS = registry.names("cohesion")
 ROLLING_MODELS = registry.names("rolling_friction")
 _JKR_MODELS = ("jkr", "jkr/general")
-_SJKR_MODELS = ("sjkr", "sjkr2")
 _FRICTION_LIMITS = ("hertz", "thornton")
 _BREAK_AT = ("critical", "pulloff")
 _ON_OFF = ("off", "on")
@@ -57,8 +56,6 @@ _BOND_FLAGS = ("stressBreak", "createBondAlways", "dampingBond", "tensionStress"
 _NEEDS_BOND = "needs the cohesion bond model (add 'cohesion bond' to the model)"
 _CUTS_ADHESION = ("clamping the normal force at zero would cut the adhesive (attractive) part of "
                   "the JKR force")
-_JKR_HAS_COHESION = ("the jkr models carry their own adhesion (there cohesionEnergyDensity is the "
-                     "JKR surface energy)")
 
 
 
@@ -129,7 +126,9 @@ class ContactModel:
                 raise InputError(f"bad value '{value}' for keyword '{key}'", token=value,
                                  allowed=values)
         if self.friction_limit is None:
-            default = "thornton" if self.normal == "jkr/general" else "hertz"
+            # the normal model's declared default (thornton for jkr/general), else hertz
+            default = next((kw.default for kw in registry.get("normal", self.normal).keywords
+                            if kw.name == "frictionLimit"), "hertz")
             object.__setattr__(self, "friction_limit", default)
         model = f"model {self.normal}"
         if self.friction_limit not in _FRICTION_LIMITS:
@@ -147,21 +146,20 @@ class ContactModel:
         if self.limit_force and self.is_jkr:
             raise InputError(f"limitForce is refused for {model}: {_CUTS_ADHESION}",
                              token="limitForce")
-        if self.cohesion in _SJKR_MODELS and self.is_jkr:
-            raise InputError(f"cohesion {self.cohesion} cannot be combined with {model}: "
-                             f"{_JKR_HAS_COHESION}", token=self.cohesion,
-                             allowed=("off", "bond"), suggestion="")
+        _check_refusals(self.normal, self.chosen_types)
         if self.cohesion != "bond":
             for key in ("disableNormalWhenBonded", "disableTangentialWhenBonded"):
                 if getattr(self, _FLAGS[key]):
                     raise InputError(f"{key} on {_NEEDS_BOND}", token=key)
-            for key in _BOND_FLAGS:
-                if getattr(self, _FLAGS[key]) != getattr(ContactModel, _FLAGS[key]):
-                    raise InputError(f"{key} is a setting of cohesion bond, not of "
-                                     f"cohesion {self.cohesion}", token=key)
-        if self.tangential_reduce and self.cohesion not in _SJKR_MODELS:
-            raise InputError("tangential_reduce is a setting of cohesion sjkr and sjkr2",
-                             token="tangential_reduce")
+        # a setting of a model type not chosen must keep its declared default
+        chosen = self.chosen_types
+        for key, (_, owner, fld) in keywords.items():
+            if fld and owner[0] != "normal" and not _accepts(owner, self.normal, chosen):
+                default = _declared_default(key)
+                value = getattr(self, fld)
+                if (_ON_OFF[value] if isinstance(value, bool) else value) != default:
+                    raise InputError(f"{key} is a setting of {_owner_text(owner)}, not of "
+                                     f"{owner[0]} {chosen[owner[0]]}", token=key)
 
     @property
     def is_jkr(self) -> bool:
@@ -241,6 +239,24 @@ class ContactModel:
     def adhesion_property_names(self) -> tuple[str, ...]:
         """Material properties that can carry the JKR adhesion (exactly one must be given)."""
         return ("cohesionEnergyDensity", "workOfAdhesion") if self.is_jkr else ()
+
+
+def _declared_default(key: str) -> str:
+    return next(kw.default for d in registry.all_models() for kw in d.keywords if kw.name == key)
+
+
+def _check_refusals(normal: str, chosen: dict[str, str]) -> None:
+    """The combinations a chosen model's declaration refuses (``SubModel.refuses``)."""
+    picked = dict(chosen, normal=normal)
+    for slot in ("normal", "tangential", "rolling_friction", "cohesion"):
+        decl = registry.get(slot, picked.get(slot, _TYPE_DEFAULTS.get(slot, normal)))
+        for other, names, why in decl.refuses:
+            if picked.get(other, _TYPE_DEFAULTS.get(other)) in names:
+                allowed = [n for n in registry.names(slot)
+                           if not any(o == other and picked.get(o) in ns
+                                      for o, ns, _ in registry.get(slot, n).refuses)]
+                raise InputError(f"{slot} {decl.name} cannot be combined with model {normal}: "
+                                 f"{why}", token=decl.name, allowed=allowed, suggestion="")
 
 
 def _check_model_type(kind: str, name: str) -> None:
@@ -330,9 +346,8 @@ def parse_model(tokens: str | Sequence[str]) -> ContactModel:
         _check_model_type(kind, toks[i + 1])
         chosen[kind] = toks[i + 1]
         i += 2
-    if chosen.get("cohesion") in _SJKR_MODELS and normal in _JKR_MODELS:
-        # refused here, before the settings, so the message names the real conflict
-        ContactModel(normal, cohesion=chosen["cohesion"])
+    # refused here, before the settings, so the message names the real conflict
+    _check_refusals(normal, chosen)
     if i < len(toks) and toks[i] == "settings":
         i += 1
     given = _settings(normal, chosen, toks, i)

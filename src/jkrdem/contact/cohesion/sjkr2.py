@@ -14,7 +14,7 @@ from numba import njit
 from ..coefficients import COH_K
 from .. import fills
 from ..declare import Property, SubModel
-from . import TANGENTIAL_REDUCE, sjkr_summary
+from . import JKR_REFUSAL, TANGENTIAL_REDUCE, sjkr_summary
 from ._nobond import BEYOND, apart, bond, near  # noqa: F401
 
 COHESION = True
@@ -32,4 +32,5 @@ DECLARATION = SubModel(
     "cohesion", "sjkr2", __name__, keywords=(TANGENTIAL_REDUCE,),
     properties=(Property("cohesionEnergyDensity", "peratomtypepair", units="energy/area",
                          required=True),),
-    fill=fills.sjkr, summary=sjkr_summary("sjkr2"), coarse_graining=False)
+    fill=fills.sjkr, summary=sjkr_summary("sjkr2"), coarse_graining=False,
+    refuses=(JKR_REFUSAL,))

@@ -11,6 +11,10 @@
                                 ``jkr*`` the Hertz force), which rolling friction cdt uses (spec §6)
 
 R is R*, m is m*, c the coefficient row of the type pair (``contact/coefficients.py``).
+A normal model's beyond-contact state is its contact flag: ``touching`` may hold a contact at
+δ < 0 (the jkr/general neck) and its declared ``reach`` sizes the neighbour list and the mesh
+candidates. Each module also holds its ``DECLARATION`` (``declare.py``); the shared parts of the
+declarations are below.
 """
 import math
 
