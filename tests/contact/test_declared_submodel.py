@@ -282,3 +282,14 @@ def test_duplicate_names_are_refused():
         SubModel("cohesion", "x", "m", history=("A", "A"))
     with pytest.raises(DeclarationError, match="no reach"):
         SubModel("cohesion", "x", "m", beyond=True)
+
+
+@pytest.mark.parametrize("name", registry.BUILTIN)
+def test_every_shipped_model_writes_only_the_history_columns_it_declares(name):
+    """The shipped models are registered at import without reading their sources (start-up
+    time); this reads them, as registration does for every other model."""
+    import importlib
+
+    from jkrdem.contact.declare import check_module
+    module = importlib.import_module(name)
+    check_module(module.DECLARATION, module, read_source=True)

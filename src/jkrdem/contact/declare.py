@@ -152,7 +152,7 @@ def _unique(where: str, what: str, names: list[str]) -> None:
         raise DeclarationError(f"{where}: {what} {dup[0]!r} declared twice")
 
 
-def check_module(decl: SubModel, module: ModuleType) -> None:
+def check_module(decl: SubModel, module: ModuleType, read_source: bool = True) -> None:
     """The module defines its slot's functions and the kernel writes no history column the
     declaration does not own (numba does not check bounds: an undeclared column would silently
     overwrite the next contact's row)."""
@@ -169,6 +169,8 @@ def check_module(decl: SubModel, module: ModuleType) -> None:
         if getattr(module, name, col) != col:
             raise DeclarationError(f"{where}: history column {name} is {getattr(module, name)} "
                                    f"in the module, {col} in the declaration")
+    if not read_source:
+        return
     allowed = set(decl.history_columns.values())
     allowed |= {getattr(module, n) for n in decl.writes}
     for col, line in _history_writes(module):

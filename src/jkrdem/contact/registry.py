@@ -36,10 +36,12 @@ SLOT_WORDS = {"normal": "normal", "tangential": "tangential",
 _MODELS: dict[str, dict[str, SubModel]] = {slot: {} for slot in SLOTS}
 
 
-def register(module: ModuleType | str) -> SubModel:
+def register(module: ModuleType | str, *, read_source: bool = True) -> SubModel:
     """Add the sub-model of ``module`` (a module or its import name); returns its declaration.
     Registering the same declaration twice is a no-op; another model of the same name is an
-    error."""
+    error. ``read_source``: also parse the module's source for history columns it writes but
+    did not declare (the shipped models are checked so by the tests instead, which keeps that
+    parse out of every start-up)."""
     if isinstance(module, str):
         module = importlib.import_module(module)
     decl = getattr(module, "DECLARATION", None)
@@ -53,7 +55,7 @@ def register(module: ModuleType | str) -> SubModel:
             return decl
         raise DeclarationError(f"{decl.slot} model {decl.name!r} is registered already "
                                f"(by {old.module})")
-    check_module(decl, module)
+    check_module(decl, module, read_source=read_source)
     _check_coefficient_names(decl)
     for prop in decl.properties:
         declare_property(prop.name, prop.kind, prop.range,
@@ -109,4 +111,4 @@ def chosen(model) -> list[SubModel]:
 
 
 for _name in BUILTIN:
-    register(_name)
+    register(_name, read_source=False)     # tests/contact/test_declared_submodel.py reads them
