@@ -171,3 +171,12 @@ def test_runs_shorter_than_ten_steps_inside_a_script_log_without_dividing_by_zer
     runner.run_text(SCRIPT.replace("run 40\nrun 160\n", "run 1\nrun 3\nrun 196\n"), "in.one")
     assert sim.step == 200
     assert any("; script " in m for m in sim.messages if m.startswith("progress:"))
+
+
+def test_a_script_of_one_run_does_not_repeat_the_run_as_the_script(monkeypatch):
+    from jkrdem import report
+    monkeypatch.setattr(report, "PROGRESS_AFTER_S", 0.0)
+    sim, runner = _script_sim()
+    runner.run_text(SCRIPT.replace("run 40\nrun 160\n", "run 200\n"), "in.single")
+    lines = [m for m in sim.messages if m.startswith("progress:")]
+    assert len(lines) == 9 and not any("; script " in m for m in lines)

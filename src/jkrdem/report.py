@@ -157,7 +157,7 @@ def run_with_progress_lines(sim, steps: int, script: ScriptProgress | None = Non
         rate = done / max(elapsed, 1e-12)
         text = (f"progress: step {sim.step} ({100 * done // steps}% of this run of {steps}), "
                 f"{rate:.4g} steps/s, {_duration((steps - done) / rate)} left")
-        if script is not None:
+        if script is not None and script.total != steps:   # a one-run script: said already
             text += "; " + script.text(done, elapsed)
         sim.log(text)
 
