@@ -58,6 +58,29 @@ def _contact(dx0, dx1, dx2, rsq, ri, rj, mi, mj, vi0, vi1, vi2, vj0, vj1, vj2,
 
 
 @njit(cache=True, inline="always")
+def _kinematics(dx0, dx1, dx2, r, delta, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2,
+                wj0, wj1, wj2):
+    """The normal n, the lever arms to the contact point (LIGGGHTS: r − δ/2, also against
+    walls) and the relative velocity of the contact point split into v_n and v_t, as touching
+    contacts and the beyond-contact hook both need them."""
+    # two centres at one point (an input mistake, warned at set-up): no normal, no force,
+    # instead of a division by zero inside a parallel loop
+    rinv = 1.0 / max(r, 1e-300)
+    n0, n1, n2 = dx0 * rinv, dx1 * rinv, dx2 * rinv
+    li = ri - 0.5 * delta
+    lj = rj - 0.5 * delta
+    w0 = li * wi0 + lj * wj0
+    w1 = li * wi1 + lj * wj1
+    w2 = li * wi2 + lj * wj2
+    # v_c = v_i − v_j − (ℓ_i ω_i + ℓ_j ω_j) × n
+    vc0 = vi0 - vj0 - (w1 * n2 - w2 * n1)
+    vc1 = vi1 - vj1 - (w2 * n0 - w0 * n2)
+    vc2 = vi2 - vj2 - (w0 * n1 - w1 * n0)
+    vn = vc0 * n0 + vc1 * n1 + vc2 * n2
+    return n0, n1, n2, li, lj, vn, vc0 - vn * n0, vc1 - vn * n1, vc2 - vn * n2
+
+
+@njit(cache=True, inline="always")
 def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
                   wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update):
     """Force and torques of one contact with effective radius R and mass m given (walls pass
@@ -85,22 +108,9 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
             return _apart(dx0, dx1, dx2, r, delta, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
                           wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update)
         return zero
-    # two centres at one point (an input mistake, warned at set-up): no normal, no force,
-    # instead of a division by zero inside a parallel loop
-    rinv = 1.0 / max(r, 1e-300)
-    n0, n1, n2 = dx0 * rinv, dx1 * rinv, dx2 * rinv
-    # lever arms to the contact point (LIGGGHTS: r − δ/2, also against walls)
-    li = ri - 0.5 * delta
-    lj = rj - 0.5 * delta
-    w0 = li * wi0 + lj * wj0
-    w1 = li * wi1 + lj * wj1
-    w2 = li * wi2 + lj * wj2
-    # v_c = v_i − v_j − (ℓ_i ω_i + ℓ_j ω_j) × n
-    vc0 = vi0 - vj0 - (w1 * n2 - w2 * n1)
-    vc1 = vi1 - vj1 - (w2 * n0 - w0 * n2)
-    vc2 = vi2 - vj2 - (w0 * n1 - w1 * n0)
-    vn = vc0 * n0 + vc1 * n1 + vc2 * n2
-    vt0, vt1, vt2 = vc0 - vn * n0, vc1 - vn * n1, vc2 - vn * n2
+    n0, n1, n2, li, lj, vn, vt0, vt1, vt2 = _kinematics(
+        dx0, dx1, dx2, r, delta, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2, wj0, wj1,
+        wj2)
 
     a = contact_radius(delta, R, c, h[RADIUS])
     fn, fn_c = force(delta, vn, a, R, m, c)
@@ -148,19 +158,11 @@ def _apart(dx0, dx1, dx2, r, delta, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
     contact (δ < 0 or let go), with the kinematics of ``_contact_core`` (lever arms r − δ/2).
     ``cohesion_apart`` returns (acting, F_n (positive = repulsive), F_t (3)) and says itself
     whether the pair is within its reach. Same result layout as ``_contact_core``."""
-    rinv = 1.0 / max(r, 1e-300)
-    n0, n1, n2 = dx0 * rinv, dx1 * rinv, dx2 * rinv
-    li = ri - 0.5 * delta
-    lj = rj - 0.5 * delta
-    w0 = li * wi0 + lj * wj0
-    w1 = li * wi1 + lj * wj1
-    w2 = li * wi2 + lj * wj2
-    vc0 = vi0 - vj0 - (w1 * n2 - w2 * n1)
-    vc1 = vi1 - vj1 - (w2 * n0 - w0 * n2)
-    vc2 = vi2 - vj2 - (w0 * n1 - w1 * n0)
-    vn = vc0 * n0 + vc1 * n1 + vc2 * n2
-    acting, fn, ft0, ft1, ft2 = cohesion_apart(delta, r, ri, rj, R, m, vn, vc0 - vn * n0,
-                                               vc1 - vn * n1, vc2 - vn * n2, h, c, dt, update)
+    n0, n1, n2, li, lj, vn, vt0, vt1, vt2 = _kinematics(
+        dx0, dx1, dx2, r, delta, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2, wj0, wj1,
+        wj2)
+    acting, fn, ft0, ft1, ft2 = cohesion_apart(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c,
+                                               dt, update)
     if not acting:
         return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     cx = n1 * ft2 - n2 * ft1
