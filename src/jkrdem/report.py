@@ -11,7 +11,7 @@ import numpy as np
 
 from .contact import coefficients as C
 from .contact.summary import pair_lines, rayleigh_time as _rayleigh_time, wall_lines
-from .contact.table import critical_overlap
+from .contact import registry
 from .integrate import kernels
 
 
@@ -25,10 +25,10 @@ def run_summary(sim, steps: int, seconds: float) -> None:
                 if callable(getattr(f, "contact_count", None)))
     if n and sim.pair is not None:
         c = sim.contact_stats()
-        # the neck exists only in jkr/general; wall contacts are counted apart, as LIGGGHTS'
-        # pair and wall statistics are
+        # only a normal model that declares a neck holds contacts apart; wall contacts are
+        # counted apart, as LIGGGHTS' pair and wall statistics are
         neck = (f", {c['neck_contacts']} held in the JKR neck"
-                if sim.pair.model.normal == "jkr/general" else "")
+                if registry.get("normal", sim.pair.model.normal).neck else "")
         sim.log(f"Contacts: {c['contacts']} between particles (mean coordination "
                  f"{c['coordination']:.3g}{neck}), {walls} with walls; neighbour list builds: "
                  f"{sim.neighbor.builds}")
@@ -261,11 +261,10 @@ def check_contact_time(sim, v_max: float) -> None:
              f"(time step = {100 * sim.dt / t_hertz:.3g}% of it)")
     if sim.dt > 0.1 * t_hertz:
         sim.warn(f"time step {sim.dt:g} exceeds 10% of the Hertz contact time {t_hertz:.4g}")
-    if sim.pair.model.normal == "jkr/general":
-        dc = critical_overlap(c, R)
-        if sim.dt * v_max > 0.1 * dc:
-            sim.warn(f"time step x largest speed = {sim.dt * v_max:.3g} exceeds 10% of the "
-                      f"JKR critical overlap {dc:.3g}: the adhesive neck is not resolved")
+    for decl in registry.chosen(sim.pair.model):
+        why = decl.resolution(c, R, sim.dt, v_max) if decl.resolution is not None else ""
+        if why:
+            sim.warn(why)
 
 
 def end_of_run_checks(sim) -> None:

@@ -83,7 +83,11 @@ class SubModel:
     beyond touch it can act for the coefficient row ``c``, the largest effective radius and the
     smallest touching distance (0: unknown); ``beyond``: it acts while apart (``near``/``apart``);
     ``fill(model, materials, ntypes, coef)``: writes built-in table columns it needs;
-    ``summary(c, R, wall)``: its part of a start-up summary line ("" for nothing)."""
+    ``summary(c, R, wall)``: its part of a start-up summary line ("" for nothing);
+    ``neck``: a normal model that holds contacts while the surfaces are apart (its ``touching``
+    keeps δ < 0 within ``reach``), so run statistics count those contacts;
+    ``resolution(c, R, dt, v_max)``: a warning ("" for none) when the time step cannot resolve
+    the model at the largest speed (checked with the Hertz contact time, spec §9)."""
     slot: str
     name: str
     module: str
@@ -97,6 +101,10 @@ class SubModel:
     beyond: bool = False
     fill: Callable | None = None
     summary: Callable | None = None
+    neck: bool = False
+    # material properties of which exactly one must be given (the JKR adhesion)
+    one_of: tuple[str, ...] = ()
+    resolution: Callable | None = None
     coarse_graining: bool = True      # has a known coarse-graining scaling (spec §8)
     # (slot, names, why): model choices of another slot this model cannot be combined with
     refuses: tuple[tuple[str, tuple[str, ...], str], ...] = ()
@@ -133,6 +141,8 @@ class SubModel:
                 raise DeclarationError(f"{where}: {len(self.coefficients)} coefficients, the "
                                        f"{self.slot} block holds {size}")
             self.coef_columns.update({c.name: base + i for i, c in enumerate(self.coefficients)})
+        if self.neck and self.reach is None:
+            raise DeclarationError(f"{where}: holds contacts apart (neck) but declares no reach")
         if self.beyond and self.reach is None:
             raise DeclarationError(f"{where}: acts beyond contact but declares no reach")
 

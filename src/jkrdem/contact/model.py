@@ -19,10 +19,11 @@ NORMAL_MODELS = registry.names("normal")
 TANGENTIAL_MODELS = registry.names("tangential")
 COHESION_MODELS = registry.names("cohesion")
 ROLLING_MODELS = registry.names("rolling_friction")
-_JKR_MODELS = ("jkr", "jkr/general")
 _FRICTION_LIMITS = ("hertz", "thornton")
 _BREAK_AT = ("critical", "pulloff")
 _ON_OFF = ("off", "on")
+# what a normal-model setting means for a normal model that does not declare it
+_NEUTRAL = {"frictionLimit": "hertz", "breakAt": "critical", "limitForce": "off"}
 _TYPE_DEFAULTS = {"tangential": "history", "cohesion": "off", "rolling_friction": "off",
                   "surface": "default"}
 _SLOT_OF = {"tangential": "tangential", "cohesion": "cohesion",
@@ -134,18 +135,20 @@ class ContactModel:
         if self.friction_limit not in _FRICTION_LIMITS:
             raise InputError(f"bad frictionLimit '{self.friction_limit}'",
                              token=self.friction_limit, allowed=_FRICTION_LIMITS)
-        if self.friction_limit != "hertz" and not self.is_jkr:
-            raise InputError(f"frictionLimit {self.friction_limit} is for the jkr models, not {model}",
-                             token=self.friction_limit)
         if self.break_at not in _BREAK_AT:
             raise InputError(f"bad breakAt '{self.break_at}'", token=self.break_at,
                              allowed=_BREAK_AT)
-        if self.break_at != "critical" and self.normal != "jkr/general":
-            raise InputError(f"breakAt {self.break_at} is for jkr/general, not {model}",
-                             token=self.break_at)
-        if self.limit_force and self.is_jkr:
-            raise InputError(f"limitForce is refused for {model}: {_CUTS_ADHESION}",
-                             token="limitForce")
+        # a normal-model setting the chosen normal model does not declare keeps the value every
+        # model means by it (frictionLimit hertz, breakAt critical, limitForce off)
+        for key, (_, owner, fld) in keywords.items():
+            if fld and owner[0] == "normal" and not _accepts(owner, self.normal, {}):
+                value = getattr(self, fld)
+                if (_ON_OFF[value] if isinstance(value, bool) else value) != _NEUTRAL.get(
+                        key, _declared_default(key)):
+                    why = (_CUTS_ADHESION if key == "limitForce" and self.is_jkr
+                           else f"it is a setting of {_owner_text(owner)}")
+                    raise InputError(f"{key} {value} is refused for {model}: {why}", token=key,
+                                     suggestion="")
         _check_refusals(self.normal, self.chosen_types)
         if self.cohesion != "bond":
             for key in ("disableNormalWhenBonded", "disableTangentialWhenBonded"):
@@ -163,7 +166,8 @@ class ContactModel:
 
     @property
     def is_jkr(self) -> bool:
-        return self.normal in _JKR_MODELS
+        """A normal model carrying JKR adhesion (it declares the adhesion properties)."""
+        return bool(self.adhesion_property_names())
 
     @property
     def chosen_types(self) -> dict[str, str]:
@@ -238,7 +242,7 @@ class ContactModel:
 
     def adhesion_property_names(self) -> tuple[str, ...]:
         """Material properties that can carry the JKR adhesion (exactly one must be given)."""
-        return ("cohesionEnergyDensity", "workOfAdhesion") if self.is_jkr else ()
+        return registry.get("normal", self.normal).one_of
 
 
 def _declared_default(key: str) -> str:

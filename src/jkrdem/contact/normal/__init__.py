@@ -33,6 +33,7 @@ ADHESION = (
     Property("cohesionEnergyDensity", "peratomtypepair", units="energy/area", required=False),
     Property("workOfAdhesion", "peratomtypepair", units="energy/area", required=False),
 )
+ADHESION_ONE_OF = tuple(p.name for p in ADHESION)   # exactly one of them must be given
 COMMON_KEYWORDS = (
     Keyword("tangential_damping", ON_OFF, "on", "tangential_damping"),
     Keyword("disableNormalWhenBonded", ON_OFF, "off", "disable_normal_when_bonded"),

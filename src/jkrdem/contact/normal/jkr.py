@@ -26,7 +26,7 @@ from numba import njit
 from ..coefficients import BETA, C_JKR, E_STAR, G_STAR, SQRT_5_6, TDAMP, THORNTON, W
 from .. import fills
 from ..declare import SubModel
-from . import ADHESION, COMMON_KEYWORDS, ELASTIC, friction_limit, jkr_summary
+from . import ADHESION, ADHESION_ONE_OF, COMMON_KEYWORDS, ELASTIC, friction_limit, jkr_summary
 
 _MAX_NEWTON = 60
 
@@ -117,4 +117,4 @@ def spring_force(delta, a, R, m, c):
 
 DECLARATION = SubModel(
     "normal", "jkr", __name__, keywords=COMMON_KEYWORDS + (friction_limit("hertz"),),
-    properties=ELASTIC + ADHESION, fill=fills.jkr, summary=jkr_summary)
+    properties=ELASTIC + ADHESION, one_of=ADHESION_ONE_OF, fill=fills.jkr, summary=jkr_summary)

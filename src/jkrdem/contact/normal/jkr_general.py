@@ -23,7 +23,7 @@ from ..coefficients import BETA, BREAK_RATIO, C_JKR, E_STAR, SQRT_5_6, TDAMP, G_
 from .jkr import coulomb_force, critical_overlap, elastic_force, spring_force, sqrt_contact_radius  # noqa: F401
 from .. import fills
 from ..declare import Keyword, SubModel
-from . import (ADHESION, COMMON_KEYWORDS, ELASTIC, critical_overlap as py_critical_overlap,
+from . import (ADHESION, ADHESION_ONE_OF, COMMON_KEYWORDS, ELASTIC, critical_overlap as py_critical_overlap,
                friction_limit, jkr_summary)
 
 
@@ -71,8 +71,17 @@ def _reach(c, r_star, touch):
     return c[BREAK_RATIO] * py_critical_overlap(c, r_star)
 
 
+def _resolution(c, R, dt, v_max):
+    dc = py_critical_overlap(c, R)
+    if dt * v_max > 0.1 * dc:
+        return (f"time step x largest speed = {dt * v_max:.3g} exceeds 10% of the JKR critical "
+                f"overlap {dc:.3g}: the adhesive neck is not resolved")
+    return ""
+
+
 DECLARATION = SubModel(
     "normal", "jkr/general", __name__,
     keywords=COMMON_KEYWORDS + (friction_limit("thornton"),
                                 Keyword("breakAt", ("critical", "pulloff"), "critical", "break_at")),
-    properties=ELASTIC + ADHESION, fill=fills.jkr, summary=jkr_summary, reach=_reach)
+    properties=ELASTIC + ADHESION, one_of=ADHESION_ONE_OF, fill=fills.jkr, summary=jkr_summary, reach=_reach,
+    neck=True, resolution=_resolution)
