@@ -56,16 +56,14 @@ F0_COL = DECLARATION.coef_columns["TEST_F0"]
 RANGE_COL = DECLARATION.coef_columns["TEST_RANGE"]
 COUNT_COL = DECLARATION.coef_columns["TEST_COUNT"]
 COUNT = DECLARATION.history_columns["COUNT"]
-COHESION = True
+COHESION = False         # all of it through the beyond-contact hook, touching or not
 BOND = False
 BEYOND = True
 
 
 @njit(cache=True, inline="always")
 def force(delta, r, ri, rj, R, c, h, update):
-    if update and c[COUNT_COL] != 0.0:
-        h[COUNT] += 1.0
-    return -c[F0_COL]
+    return 0.0
 
 
 @njit(cache=True, inline="always")
@@ -75,8 +73,11 @@ def near(rsq, ri, rj, h, c):
 
 
 @njit(cache=True, inline="always")
-def apart(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c, dt, update):
-    if -delta >= c[RANGE_COL]:
+def surface_force(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c, dt, update):
+    if delta >= 0.0:
+        if update and c[COUNT_COL] != 0.0:
+            h[COUNT] += 1.0
+    elif -delta >= c[RANGE_COL]:
         return False, 0.0, 0.0, 0.0, 0.0
     return True, -c[F0_COL], 0.0, 0.0, 0.0
 
@@ -229,7 +230,7 @@ def test_unregistered_model_is_unknown():
 _GOOD = '''
 from numba import njit
 from jkrdem.contact.declare import SubModel
-from jkrdem.contact.cohesion._nobond import BEYOND, apart, bond, near
+from jkrdem.contact.cohesion._nobond import BEYOND, bond, near, surface_force
 COHESION = True
 BOND = False
 DECLARATION = SubModel("cohesion", "{name}", __name__, history=("COUNT",))

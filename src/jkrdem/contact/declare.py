@@ -22,7 +22,7 @@ SLOT_API = {
                "tangential_coefficients", "spring_force"),
     "tangential": ("force",),
     "rolling_friction": ("ROLLING", "SPRING", "torque"),
-    "cohesion": ("COHESION", "BOND", "BEYOND", "bond", "force", "near", "apart"),
+    "cohesion": ("COHESION", "BOND", "BEYOND", "bond", "force", "near", "surface_force"),
 }
 # First history column a slot's own columns get, and how many it may have. The contact block
 # [0, 5) (ξ, active flag, contact radius) and SUPPRESS (8) belong to the kernel core; the

@@ -15,8 +15,8 @@ plain models run the code (and touch the history columns) they ran before those 
 The beyond-contact hook (``BEYOND``, a cohesion model that acts while the surfaces are apart,
 e.g. a liquid bridge): ``cohesion_near(r², r_i, r_j, h, c)`` says whether an apart pair that the
 normal model does not hold goes on to the contact law (within the model's reach, or holding
-state), and ``cohesion_apart(...)`` gives its force there (``_apart``); pairs and every wall
-kind call them.
+state), and ``cohesion_surface(...)`` gives its force there (``_apart``) and in contact (added
+to the normal and tangential forces); pairs and every wall kind call them.
 """
 import math
 
@@ -31,7 +31,7 @@ from jkrdem.contact.history import (ACTIVE, BOND as BOND_COL, CONTACT_END, MR0, 
 from jkrdem.contact.normal.hertz import contact_radius, force, spring_force, tangential_coefficients, touching  # NORMAL
 from jkrdem.contact.tangential.history import force as tangential_force  # TANGENTIAL
 from jkrdem.contact.rolling.off import ROLLING, SPRING, torque as rolling_torque  # ROLLING
-from jkrdem.contact.cohesion.off import BEYOND, BOND, COHESION, apart as cohesion_apart, bond as bond_force, force as cohesion_force, near as cohesion_near  # COHESION
+from jkrdem.contact.cohesion.off import BEYOND, BOND, COHESION, bond as bond_force, force as cohesion_force, near as cohesion_near, surface_force as cohesion_surface  # COHESION
 # --- end of sub-models ---
 
 
@@ -119,9 +119,19 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
         fn += f_coh
         if c[TANG_REDUCE] != 0.0:
             fn_c += f_coh
+    if BEYOND:
+        _, fs, fs0, fs1, fs2 = cohesion_surface(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c,
+                                                dt, update)
+        fn += fs
+        if c[TANG_REDUCE] != 0.0:
+            fn_c += fs
     kt, gamma_t = tangential_coefficients(delta, a, R, m, c)
     ft0, ft1, ft2, xi0, xi1, xi2 = tangential_force(
         h[XI0], h[XI1], h[XI2], vt0, vt1, vt2, n0, n1, n2, kt, gamma_t, c[MU], fn_c, dt, update)
+    if BEYOND:
+        # a surface force's tangential part (bridge viscosity) acts beside friction, not
+        # within its Coulomb limit
+        ft0, ft1, ft2 = ft0 + fs0, ft1 + fs1, ft2 + fs2
     if BOND:
         bonded = h[BOND_COL] != 0.0
         if c[DISABLE_N] != 0.0 and (bonded or h[SUPPRESS] != 0.0):
@@ -156,13 +166,13 @@ def _apart(dx0, dx1, dx2, r, delta, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
            wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update):
     """The beyond-contact hook: the cohesion model's force while the normal model holds no
     contact (δ < 0 or let go), with the kinematics of ``_contact_core`` (lever arms r − δ/2).
-    ``cohesion_apart`` returns (acting, F_n (positive = repulsive), F_t (3)) and says itself
+    ``cohesion_surface`` returns (acting, F_n (positive = repulsive), F_t (3)) and says itself
     whether the pair is within its reach. Same result layout as ``_contact_core``."""
     n0, n1, n2, li, lj, vn, vt0, vt1, vt2 = _kinematics(
         dx0, dx1, dx2, r, delta, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2, wj0, wj1,
         wj2)
-    acting, fn, ft0, ft1, ft2 = cohesion_apart(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c,
-                                               dt, update)
+    acting, fn, ft0, ft1, ft2 = cohesion_surface(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h,
+                                                 c, dt, update)
     if not acting:
         return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     cx = n1 * ft2 - n2 * ft1

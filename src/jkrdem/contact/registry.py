@@ -28,6 +28,7 @@ BUILTIN = (
     "jkrdem.contact.cohesion.sjkr",
     "jkrdem.contact.cohesion.sjkr2",
     "jkrdem.contact.cohesion.bond",
+    "jkrdem.contact.cohesion.easo_capillary_viscous",
 )
 # the words of the model grammar for each slot (``model hertz rolling_friction cdt ...``)
 SLOT_WORDS = {"normal": "normal", "tangential": "tangential",

@@ -11,11 +11,15 @@ plug any of them in (``_nobond.py`` holds stubs for the hooks a model does not u
 ``near(r², r_i, r_j, h, c)``      the beyond-contact hook's gate: an apart pair the normal model
                                   does not hold goes on to the contact law (within reach, or
                                   holding state in its history columns)
-``apart(δ, r, r_i, r_j, R, m, v_n, v_t (3), h, c, dt, update)``  → (acting, F_n, F_t (3)):
-                                  its force while apart (δ < 0), on i
+``surface_force(δ, r, r_i, r_j, R, m, v_n, v_t (3), h, c, dt, update)``  → (acting, F_n, F_t (3)):
+                                  the force on i of a model that acts between surfaces close or
+                                  touching (a liquid bridge): called while the normal model holds
+                                  a contact (F_n added to the normal force, F_t after friction)
+                                  and while apart (δ < 0) for the pairs ``near`` lets through
 
 ``COHESION`` says whether ``force`` adds anything, ``BOND`` whether the model has bonds,
-``BEYOND`` whether it acts while apart; the kernels test these compile-time constants, so a
+``BEYOND`` whether it has a ``surface_force`` (in contact and while apart); the kernels
+test these compile-time constants, so a
 model without them pays nothing. Each module also holds its ``DECLARATION`` (``declare.py``).
 """
 from ..coefficients import COH_K

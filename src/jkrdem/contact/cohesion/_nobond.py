@@ -17,5 +17,5 @@ def near(rsq, ri, rj, h, c):
 
 
 @njit(cache=True, inline="always")
-def apart(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c, dt, update):
+def surface_force(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c, dt, update):
     return False, 0.0, 0.0, 0.0, 0.0

@@ -54,7 +54,7 @@ from ..history import (ACTIVE, BFT0, BFT1, BFT2, BOND as BOND_COL, BOND_L0, BTN0
                        BTT0, BTT1, BTT2, HIST_LEN, SUPPRESS)
 from .. import fills
 from ..declare import Keyword, Property, SubModel
-from ._nobond import BEYOND, apart, near  # noqa: F401
+from ._nobond import BEYOND, near, surface_force  # noqa: F401
 
 COHESION = False
 BOND = True

@@ -3,7 +3,7 @@ from numba import njit
 
 from ..declare import SubModel
 
-from ._nobond import BEYOND, apart, bond, near  # noqa: F401
+from ._nobond import BEYOND, bond, near, surface_force  # noqa: F401
 
 COHESION = False
 BOND = False

@@ -15,7 +15,7 @@ from ..coefficients import COH_K
 from .. import fills
 from ..declare import Property, SubModel
 from . import JKR_REFUSAL, TANGENTIAL_REDUCE, sjkr_summary
-from ._nobond import BEYOND, apart, bond, near  # noqa: F401
+from ._nobond import BEYOND, bond, near, surface_force  # noqa: F401
 
 COHESION = True
 BOND = False
