@@ -24,6 +24,7 @@ import numpy as np
 from numba import njit
 
 from jkrdem.contact.coefficients import DISABLE_N, DISABLE_T, MU, TANG_REDUCE
+from jkrdem.contact.result import Contact, no_contact, with_bond
 from jkrdem.contact.history import (ACTIVE, BOND as BOND_COL, CONTACT_END, MR0, MR1, MR2, RADIUS,
                                     SUPPRESS, XI0, XI1, XI2)
 
@@ -49,10 +50,9 @@ def _contact(dx0, dx1, dx2, rsq, ri, rj, mi, mj, vi0, vi1, vi2, vj0, vj1, vj2,
                        wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update, create)
         res = _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1,
                             vj2, wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update)
-        if not b[0]:
+        if not b.acting:
             return res
-        return (True, res[1] + b[1], res[2] + b[2], res[3] + b[3], res[4] + b[4],
-                res[5] + b[5], res[6] + b[6], res[7] + b[7], res[8] + b[8], res[9] + b[9])
+        return with_bond(res, b)
     return _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
                          wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update)
 
@@ -93,12 +93,12 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     a contact that a bond left when it broke has ended); as in LIGGGHTS-INL the dropped normal
     force is still the one friction and rolling see.
 
-    Returns (touching, F_i (3), τ_i (3), τ_j (3)); the partner gets F_j = −F_i.
+    Returns a ``result.Contact`` (acting, F_i (3), τ_i (3), τ_j (3)); the partner gets
+    F_j = −F_i.
     """
     was = h[ACTIVE] != 0.0
     r = math.sqrt(rsq)
     delta = radsum - r
-    zero = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if not touching(delta, R, c, was):
         if was and update:
             # the contact block only: a bond outlives the contact (history.py)
@@ -107,7 +107,7 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
         if BEYOND:
             return _apart(dx0, dx1, dx2, r, delta, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
                           wi0, wi1, wi2, wj0, wj1, wj2, h, c, dt, update)
-        return zero
+        return no_contact()
     n0, n1, n2, li, lj, vn, vt0, vt1, vt2 = _kinematics(
         dx0, dx1, dx2, r, delta, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2, wj0, wj1,
         wj2)
@@ -158,7 +158,7 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
             h[MR0], h[MR1], h[MR2] = mr0, mr1, mr2
         ti0, ti1, ti2 = ti0 + tr0, ti1 + tr1, ti2 + tr2
         tj0, tj1, tj2 = tj0 - tr0, tj1 - tr1, tj2 - tr2
-    return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, ti0, ti1, ti2, tj0, tj1, tj2)
+    return Contact(True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, ti0, ti1, ti2, tj0, tj1, tj2)
 
 
 @njit(cache=True, inline="always")
@@ -167,19 +167,19 @@ def _apart(dx0, dx1, dx2, r, delta, ri, rj, R, m, vi0, vi1, vi2, vj0, vj1, vj2,
     """The beyond-contact hook: the cohesion model's force while the normal model holds no
     contact (δ < 0 or let go), with the kinematics of ``_contact_core`` (lever arms r − δ/2).
     ``cohesion_surface`` returns (acting, F_n (positive = repulsive), F_t (3)) and says itself
-    whether the pair is within its reach. Same result layout as ``_contact_core``."""
+    whether the pair is within its reach. A ``result.Contact`` as ``_contact_core``."""
     n0, n1, n2, li, lj, vn, vt0, vt1, vt2 = _kinematics(
         dx0, dx1, dx2, r, delta, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2, wj0, wj1,
         wj2)
     acting, fn, ft0, ft1, ft2 = cohesion_surface(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h,
                                                  c, dt, update)
     if not acting:
-        return (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        return no_contact()
     cx = n1 * ft2 - n2 * ft1
     cy = n2 * ft0 - n0 * ft2
     cz = n0 * ft1 - n1 * ft0
-    return (True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, -li * cx, -li * cy, -li * cz,
-            -lj * cx, -lj * cy, -lj * cz)
+    return Contact(True, fn * n0 + ft0, fn * n1 + ft1, fn * n2 + ft2, -li * cx, -li * cy,
+                   -li * cz, -lj * cx, -lj * cy, -lj * cz)
 
 
 # numpy's error model in every compiled law: a zero divisor (velocities blown up to 1e300)
@@ -224,29 +224,29 @@ def _pair_chunk(i0, i1, x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_ima
                            v[i, 0], v[i, 1], v[i, 2], v[j, 0], v[j, 1], v[j, 2],
                            omega[i, 0], omega[i, 1], omega[i, 2],
                            omega[j, 0], omega[j, 1], omega[j, 2], h, c, dt, update, create)
-            if not res[0]:
+            if not res.acting:
                 continue
-            f[i, 0] += res[1]
-            f[i, 1] += res[2]
-            f[i, 2] += res[3]
-            t[i, 0] += res[4]
-            t[i, 1] += res[5]
-            t[i, 2] += res[6]
+            f[i, 0] += res.fx
+            f[i, 1] += res.fy
+            f[i, 2] += res.fz
+            t[i, 0] += res.tix
+            t[i, 1] += res.tiy
+            t[i, 2] += res.tiz
             if i0 <= j < i1:
-                f[j, 0] -= res[1]
-                f[j, 1] -= res[2]
-                f[j, 2] -= res[3]
-                t[j, 0] += res[7]
-                t[j, 1] += res[8]
-                t[j, 2] += res[9]
+                f[j, 0] -= res.fx
+                f[j, 1] -= res.fy
+                f[j, 2] -= res.fz
+                t[j, 0] += res.tjx
+                t[j, 1] += res.tjy
+                t[j, 2] += res.tjz
             else:
                 side_j[nside] = j
-                side_ft[nside, 0] = -res[1]
-                side_ft[nside, 1] = -res[2]
-                side_ft[nside, 2] = -res[3]
-                side_ft[nside, 3] = res[7]
-                side_ft[nside, 4] = res[8]
-                side_ft[nside, 5] = res[9]
+                side_ft[nside, 0] = -res.fx
+                side_ft[nside, 1] = -res.fy
+                side_ft[nside, 2] = -res.fz
+                side_ft[nside, 3] = res.tjx
+                side_ft[nside, 4] = res.tjy
+                side_ft[nside, 5] = res.tjz
                 nside += 1
     return nside
 
@@ -315,11 +315,11 @@ def pair_contacts(x, v, omega, radius, mass, ptype, nl_start, nl_j, nl_image, sh
                            omega[i, 0], omega[i, 1], omega[i, 2],
                            omega[j, 0], omega[j, 1], omega[j, 2], h, coef[ptype[i] - 1, ptype[j] - 1],
                            dt, False, False)
-            if not res[0]:
+            if not res.acting:
                 continue
             r = math.sqrt(rsq)
             n0, n1, n2 = dx0 / r, dx1 / r, dx2 / r
-            ftot0, ftot1, ftot2 = res[1], res[2], res[3]
+            ftot0, ftot1, ftot2 = res.fx, res.fy, res.fz
             fnm = ftot0 * n0 + ftot1 * n1 + ftot2 * n2
             out_i[k_out] = i
             out_j[k_out] = j

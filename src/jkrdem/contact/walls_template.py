@@ -27,12 +27,12 @@ from jkrdem.contact.wall_shapes import CYLINDER, PLANE  # noqa: E402
 @njit(cache=True, inline="always")
 def _add_wall_contact(i, res, f, torque):
     """Force and torque of one wall contact (``_contact_core``'s result) onto particle i."""
-    f[i, 0] += res[1]
-    f[i, 1] += res[2]
-    f[i, 2] += res[3]
-    torque[i, 0] += res[4]
-    torque[i, 1] += res[5]
-    torque[i, 2] += res[6]
+    f[i, 0] += res.fx
+    f[i, 1] += res.fy
+    f[i, 2] += res.fz
+    torque[i, 0] += res.tix
+    torque[i, 1] += res.tiy
+    torque[i, 2] += res.tiz
 
 
 
@@ -124,7 +124,7 @@ def _primitive_contact(i, x, v, omega, radius, mass, ptype, shape, axis, p0, p1,
                         v[i, 0], v[i, 1], v[i, 2], u0, u1, u2,
                         omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, hist[i],
                         coef[ptype[i] - 1, wall_type - 1], dt, update)
-    if res[0]:
+    if res.acting:
         _add_wall_contact(i, res, f, torque)
 
 
@@ -202,13 +202,13 @@ def _mesh_chunk(i0, i1, x, v, omega, radius, mass, ptype, cand_start, cand_tri, 
                                 aw[2] + ww[0] * qy - ww[1] * qx,
                                 omega[i, 0], omega[i, 1], omega[i, 2], 0.0, 0.0, 0.0, h,
                                 coef[ptype[i] - 1, tri_type[t] - 1], dt, update)
-            if not res[0] or nout == maxc:
+            if not res.acting or nout == maxc:
                 continue
             _add_wall_contact(i, res, f, torque)
             out_tri[nout] = t + 1
             _copy1(out_hist[nout], h)
             _copy1(out_n[nout], nrm[a])
-            out_f[nout, 0], out_f[nout, 1], out_f[nout, 2] = res[1], res[2], res[3]
+            out_f[nout, 0], out_f[nout, 1], out_f[nout, 2] = res.fx, res.fy, res.fz
             out_q[nout, 0], out_q[nout, 1], out_q[nout, 2] = qx, qy, qz
             nout += 1
         _copy1(force_tri[i], out_tri)

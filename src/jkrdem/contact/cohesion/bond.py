@@ -54,6 +54,7 @@ from ..history import (ACTIVE, BFT0, BFT1, BFT2, BOND as BOND_COL, BOND_L0, BTN0
                        BTT0, BTT1, BTT2, HIST_LEN, SUPPRESS)
 from .. import fills
 from ..declare import Keyword, Property, SubModel
+from ..result import Contact, no_contact
 from ._nobond import BEYOND, near, surface_force  # noqa: F401
 
 COHESION = False
@@ -88,11 +89,10 @@ def _break(h, touching):
 @njit(cache=True, error_model="numpy")
 def bond(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2, wj0, wj1, wj2,
          h, c, dt, update, create):
-    zero = (False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     r = math.sqrt(rsq)
     if h[BOND_COL] == 0.0:
         if not (update and create and c[B_LAMBDA] > 0.0 and r < c[B_CREATE]):
-            return zero
+            return no_contact()
         for col in range(BOND_COL, HIST_LEN):
             h[col] = 0.0
         h[BOND_COL] = 1.0
@@ -100,7 +100,7 @@ def bond(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2
     radsum = ri + rj
     if update and r > c[B_DMAX]:
         _break(h, h[ACTIVE] != 0.0 or r < radsum)
-        return zero
+        return no_contact()
     # two centres at one point (an input mistake, warned at set-up): no normal, no force,
     # instead of a division by zero inside a parallel loop
     rinv = 1.0 / max(r, 1e-300)
@@ -168,7 +168,7 @@ def bond(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2
         tau = ft / area + tn * rb / polar
         if sigma > c[B_SIGMA] or tau > c[B_TAU]:
             _break(h, h[ACTIVE] != 0.0 or r < radsum)
-            return zero
+            return no_contact()
     if update:
         h[BFT0], h[BFT1], h[BFT2] = ft0, ft1, ft2
         h[BTN0], h[BTN1], h[BTN2] = tn0, tn1, tn2
@@ -191,9 +191,9 @@ def bond(dx0, dx1, dx2, rsq, ri, rj, vi0, vi1, vi2, vj0, vj1, vj2, wi0, wi1, wi2
     cy = n2 * ft0 - n0 * ft2
     cz = n0 * ft1 - n1 * ft0
     mx, my, mz = tn0 + tt0, tn1 + tt1, tn2 + tt2
-    return (True, fx + ft0, fy + ft1, fz + ft2,
-            -ci * cx + mx, -ci * cy + my, -ci * cz + mz,
-            -cj * cx - mx, -cj * cy - my, -cj * cz - mz)
+    return Contact(True, fx + ft0, fy + ft1, fz + ft2,
+                   -ci * cx + mx, -ci * cy + my, -ci * cz + mz,
+                   -cj * cx - mx, -cj * cy - my, -cj * cz - mz)
 
 
 def _reach(c, r_star, touch):
