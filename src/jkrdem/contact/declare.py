@@ -104,6 +104,9 @@ class SubModel:
     neck: bool = False
     # material properties of which exactly one must be given (the JKR adhesion)
     one_of: tuple[str, ...] = ()
+    # requires(model) -> [(property, who needs it)]: properties required only with some
+    # settings (the bond's), beside the always-required ones above
+    requires: Callable | None = None
     resolution: Callable | None = None
     coarse_graining: bool = True      # has a known coarse-graining scaling (spec §8)
     # (slot, names, why): model choices of another slot this model cannot be combined with

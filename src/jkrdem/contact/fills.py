@@ -12,6 +12,27 @@ from . import coefficients as C
 
 BOND_DAMPING_PROPERTIES = ("dampingNormalForceBond", "dampingTangentialForceBond",
                            "dampingNormalTorqueBond", "dampingTangentialTorqueBond")
+_ON_OFF = ("off", "on")
+
+
+def bond_properties(model) -> list[str]:
+    """Material properties ``cohesion bond`` needs with these settings (spec §7)."""
+    names = ["radiusMultiplierBond", "normalBondStiffnessPerUnitArea",
+             "tangentialBondStiffnessPerUnitArea", "createDistanceBond"]
+    if not model.create_bond_always:
+        names.append("tsCreateBond")
+    names += ["maxSigmaBond", "maxTauBond"] if model.stress_break else ["maxDistanceBond"]
+    if model.damping_bond:
+        names += list(BOND_DAMPING_PROPERTIES)
+    return names
+
+
+def bond_needed_by(model) -> str:
+    """Who needs the bond properties, for error messages."""
+    settings = [f"stressBreak {_ON_OFF[model.stress_break]}",
+                f"createBondAlways {_ON_OFF[model.create_bond_always]}",
+                f"dampingBond {_ON_OFF[model.damping_bond]}"]
+    return f"cohesion model bond ({', '.join(settings)})"
 
 
 def elastic(model, materials, ntypes: int, coef: np.ndarray) -> None:
@@ -90,7 +111,7 @@ def bond(model, materials, ntypes: int, coef: np.ndarray) -> None:
     still breaks beyond createDistanceBond + maxSigmaBond/normalBondStiffnessPerUnitArea, the
     longest stretch the tensile-stress criterion allows, so a bond that carries no tension
     (tensionStress off) cannot outgrow the neighbour list."""
-    who = model.bond_needed_by()
+    who = bond_needed_by(model)
 
     def get(name):
         return materials.per_pair(name, ntypes, needed_by=who)

@@ -11,7 +11,6 @@ from typing import Sequence
 
 from ..core.errors import InputError, did_you_mean, unknown
 from . import registry
-from .fills import BOND_DAMPING_PROPERTIES
 
 # the names of each slot's models come from the registry (``registry.names``); these tuples are
 # the models known at import, kept for callers that list them
@@ -208,26 +207,6 @@ class ContactModel:
     def option(self, key: str) -> str:
         return self.option_values()[key]
 
-    def bond_properties(self) -> list[str]:
-        """Material properties ``cohesion bond`` needs with these settings (spec §7)."""
-        if self.cohesion != "bond":
-            return []
-        names = ["radiusMultiplierBond", "normalBondStiffnessPerUnitArea",
-                 "tangentialBondStiffnessPerUnitArea", "createDistanceBond"]
-        if not self.create_bond_always:
-            names.append("tsCreateBond")
-        names += ["maxSigmaBond", "maxTauBond"] if self.stress_break else ["maxDistanceBond"]
-        if self.damping_bond:
-            names += list(BOND_DAMPING_PROPERTIES)
-        return names
-
-    def bond_needed_by(self) -> str:
-        """Who needs the bond properties, for error messages."""
-        settings = [f"stressBreak {_ON_OFF[self.stress_break]}",
-                    f"createBondAlways {_ON_OFF[self.create_bond_always]}",
-                    f"dampingBond {_ON_OFF[self.damping_bond]}"]
-        return f"cohesion model bond ({', '.join(settings)})"
-
     def required_properties(self) -> list[tuple[str, str]]:
         """(material property, who needs it). The jkr cohesion input is either of
         :meth:`adhesion_property_names`, so it is not listed here."""
@@ -236,8 +215,8 @@ class ContactModel:
             who = (f"{decl.slot} {decl.name}" if decl.slot == "rolling_friction"
                    else f"{decl.slot} model {decl.name}")
             needed += [(p.name, who) for p in decl.properties if p.required]
-        who = self.bond_needed_by() if self.cohesion == "bond" else ""
-        needed += [(p, who) for p in self.bond_properties()]
+            if decl.requires is not None:
+                needed += decl.requires(self)
         return needed
 
     def adhesion_property_names(self) -> tuple[str, ...]:

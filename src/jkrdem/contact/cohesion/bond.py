@@ -211,6 +211,11 @@ def _summary(c, R, wall):
             + (f" or at sigma > {c[B_SIGMA]:.6g}, tau > {c[B_TAU]:.6g}" if c[B_STRESS] else ""))
 
 
+def _requires(model):
+    who = fills.bond_needed_by(model)
+    return [(name, who) for name in fills.bond_properties(model)]
+
+
 _ON_OFF = ("off", "on")
 _PAIR = "peratomtypepair"
 DECLARATION = SubModel(
@@ -221,7 +226,7 @@ DECLARATION = SubModel(
         ("compressionStress", "on", "compression_stress"), ("shearStress", "on", "shear_stress"),
         ("normalTorqueStress", "on", "normal_torque_stress"),
         ("shearTorqueStress", "on", "shear_torque_stress"))),
-    # which of these are needed depends on the settings (ContactModel.bond_properties)
+    # which of these are needed depends on the settings (``_requires``)
     properties=tuple(Property(n, _PAIR, 0.0, True, required=False) for n in (
         "radiusMultiplierBond", "normalBondStiffnessPerUnitArea",
         "tangentialBondStiffnessPerUnitArea", "createDistanceBond"))
@@ -233,5 +238,5 @@ DECLARATION = SubModel(
             for n in fills.BOND_DAMPING_PROPERTIES),
     history=("BOND_COL", "BOND_L0", "BFT0", "BFT1", "BFT2", "BTN0", "BTN1", "BTN2", "BTT0", "BTT1",
              "BTT2"),
-    writes=("SUPPRESS",), reach=_reach, walls=False, fill=fills.bond, summary=_summary,
+    writes=("SUPPRESS",), requires=_requires, reach=_reach, walls=False, fill=fills.bond, summary=_summary,
     coarse_graining=False)
