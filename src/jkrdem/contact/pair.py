@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..neighbor.carry import fit_history
 from . import precompile
 from .compose import compose_model
 from .drivers import ChunkAddress, pair_chunk_args, pair_forces
@@ -28,7 +27,7 @@ class PairInteraction:
         self.coef = build_table(self.model, sim.materials, sim.ntypes)
         self.kernels = compose_model(self.model)
         # the list's rows get exactly the history columns this model's kernel uses
-        fit_history(sim.neighbor, row_length(self.model))
+        sim.neighbor.fit_history(row_length(self.model))
         s = sim.state
         self._r_min = float(s.radius.min()) if s.n else None
         self._warn_coarse_graining(sim)

@@ -13,21 +13,7 @@ sorts the old rows by key and ``restore`` finds each new entry's by binary searc
 import numpy as np
 from numba import njit, prange
 
-from ..contact.history import ACTIVE, BOND, FLIP_ON_SWAP
-
-
-def fit_history(nl, width: int) -> None:
-    """Make the list's history rows ``width`` columns wide (``contact.history.row_length`` of
-    the pair model), keeping the columns both widths share: a plain model keeps its narrow
-    rows, and a list read from a restart of another width is brought to the model's."""
-    old = nl.hist
-    if old.shape[1] != width:
-        new = np.zeros((old.shape[0], width))
-        keep = min(width, old.shape[1])
-        new[:, :keep] = old[:, :keep]
-        nl.hist = new
-    nl.hist_len = width
-    nl.flip = FLIP_ON_SWAP[:width].copy()
+from ..contact.history import ACTIVE, BOND
 
 
 @njit(cache=True, inline="always")

@@ -67,6 +67,19 @@ class NeighborList:
     def n_pairs(self) -> int:
         return int(self.start[-1])
 
+    def fit_history(self, width: int) -> None:
+        """Make the history rows ``width`` columns wide (``contact.history.row_length`` of the
+        pair model), keeping the columns both widths share: a plain model keeps its narrow
+        rows, and a list read from a restart of another width is brought to the model's."""
+        old = self.hist
+        if old.shape[1] != width:
+            new = np.zeros((old.shape[0], width))
+            keep = min(width, old.shape[1])
+            new[:, :keep] = old[:, :keep]
+            self.hist = new
+        self.hist_len = width
+        self.flip = FLIP_ON_SWAP[:width].copy()
+
     def describes(self, state: ParticleState) -> bool:
         """Whether the list is one of ``state``'s rows now (none added, removed or reordered
         since its build): kernels that read it outside a run must not read a stale one."""
