@@ -9,8 +9,7 @@ import time
 import numba
 import numpy as np
 
-from .contact import coefficients as C
-from .contact.summary import pair_lines, rayleigh_time as _rayleigh_time, wall_lines
+from .contact.summary import hertz_time, pair_lines, smallest_pair, wall_lines
 from .contact import registry
 from .integrate import kernels
 
@@ -174,19 +173,9 @@ def _duration(seconds: float) -> str:
 
 
 def likely_cause(sim) -> str:
-    frac = sim.dt / rayleigh_time(sim) if sim.state.n else float("nan")
+    frac = sim.dt / sim.rayleigh_time() if sim.state.n else float("nan")
     return (f"the time step {sim.dt:g} is too large ({100 * frac:.3g}% of the Rayleigh "
             "time; keep it below 20%) or particles started overlapping")
-
-
-def rayleigh_time(sim) -> float:
-    """Rayleigh time of the smallest particle (spec §9)."""
-    s = sim.state
-    i = int(np.argmin(s.radius))
-    t = int(s.type[i]) - 1
-    E = sim.materials.per_type("youngsModulus", sim.ntypes)[t]
-    nu = sim.materials.per_type("poissonsRatio", sim.ntypes)[t]
-    return _rayleigh_time(float(s.radius[i]), float(s.density[i]), E, nu)
 
 
 def typical_radius(sim) -> np.ndarray:
@@ -224,7 +213,7 @@ def report_setup(sim) -> None:
 
 
 def check_timestep(sim, first: bool) -> None:
-    t_r = rayleigh_time(sim)
+    t_r = sim.rayleigh_time()
     frac = sim.dt / t_r
     if first:
         sim.log(f"time step {sim.dt:g} = {100 * frac:.3g}% of the Rayleigh time {t_r:.6g}")
@@ -240,23 +229,9 @@ def check_timestep(sim, first: bool) -> None:
         check_contact_time(sim, v_max)
 
 
-def _smallest_pair(sim):
-    """Coefficients, R* and m* of two of the smallest particles meeting."""
-    s = sim.state
-    i = int(np.argmin(s.radius))
-    t = int(s.type[i]) - 1
-    return sim.pair.coef[t, t], 0.5 * float(s.radius[i]), 0.5 * float(s.mass[i])
-
-
-def hertz_time(sim, v_max: float) -> float:
-    """Hertz contact time of two of the smallest particles meeting at speed ``v_max``."""
-    c, R, m = _smallest_pair(sim)
-    return 2.87 * (m * m / (R * c[C.E_STAR] ** 2 * v_max)) ** 0.2
-
-
 def check_contact_time(sim, v_max: float) -> None:
-    c, R, _ = _smallest_pair(sim)
-    t_hertz = hertz_time(sim, v_max)
+    c, R, m = smallest_pair(sim.state, sim.pair.coef)
+    t_hertz = hertz_time(c, R, m, v_max)
     sim.log(f"Hertz contact time at the current largest speed {v_max:.4g}: {t_hertz:.4g} "
              f"(time step = {100 * sim.dt / t_hertz:.3g}% of it)")
     if sim.dt > 0.1 * t_hertz:
@@ -269,5 +244,5 @@ def check_contact_time(sim, v_max: float) -> None:
 
 def end_of_run_checks(sim) -> None:
     if sim.state.n and sim.materials.has("youngsModulus"):
-        if sim.dt / rayleigh_time(sim) > 1.0:
+        if sim.dt / sim.rayleigh_time() > 1.0:
             check_timestep(sim, first=False)

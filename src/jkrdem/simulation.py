@@ -779,7 +779,8 @@ class Simulation:
     # -- reading results ------------------------------------------------------------------
     def rayleigh_time(self) -> float:
         """Rayleigh time of the smallest particle (spec §9)."""
-        return report.rayleigh_time(self)
+        from .contact.summary import smallest_rayleigh_time
+        return smallest_rayleigh_time(self.state, self.materials, self.ntypes)
 
     def extract(self, name: str) -> np.ndarray:
         """Copy of a per-particle array ordered by particle id (LAMMPS-module convention)."""

@@ -1,5 +1,7 @@
-"""The start-up summary (spec §3, §9): what the user's numbers mean for each type pair, and how
-the time step compares with the Rayleigh time."""
+"""The start-up summary (spec §3, §9): what the user's numbers mean for each type pair, and the
+Rayleigh and Hertz times the time step is measured against. Functions of the state and the
+tables, not of a simulation, so that the run's own checks (``integrate/monitors.py``) and the
+report share them."""
 from __future__ import annotations
 
 import math
@@ -14,6 +16,28 @@ def rayleigh_time(radius: float, density: float, E: float, nu: float) -> float:
     """t_R = π r sqrt(ρ/G)/(0.1631ν + 0.8766), G = E/(2(1+ν))."""
     G = E / (2.0 * (1.0 + nu))
     return math.pi * radius * math.sqrt(density / G) / (0.1631 * nu + 0.8766)
+
+
+def smallest_rayleigh_time(state, materials, ntypes: int) -> float:
+    """Rayleigh time of the smallest particle (spec §9), the shortest of all."""
+    i = int(np.argmin(state.radius))
+    t = int(state.type[i]) - 1
+    E = materials.per_type("youngsModulus", ntypes)[t]
+    nu = materials.per_type("poissonsRatio", ntypes)[t]
+    return rayleigh_time(float(state.radius[i]), float(state.density[i]), E, nu)
+
+
+def smallest_pair(state, coef: np.ndarray):
+    """Coefficients, R* and m* of two of the smallest particles meeting (the shortest Hertz
+    contact)."""
+    i = int(np.argmin(state.radius))
+    t = int(state.type[i]) - 1
+    return coef[t, t], 0.5 * float(state.radius[i]), 0.5 * float(state.mass[i])
+
+
+def hertz_time(c: np.ndarray, R: float, m: float, v_max: float) -> float:
+    """Hertz contact time of a pair (coefficients ``c``, R*, m*) meeting at speed ``v_max``."""
+    return 2.87 * (m * m / (R * c[C.E_STAR] ** 2 * v_max)) ** 0.2
 
 
 def pair_lines(model: ContactModel, coef: np.ndarray, typical_radius: np.ndarray) -> list[str]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..contact.summary import hertz_time, smallest_pair, smallest_rayleigh_time
 from ..core.errors import InputError
 from . import kernels
 from .fixes import Fix
@@ -50,14 +51,14 @@ class CheckTimestep(Fix):
         return speed
 
     def _measure(self, sim) -> None:
-        from .. import report
         s = sim.state
         if s.n == 0 or not sim.materials.has("youngsModulus"):
             self._values[:] = 0.0
             return
-        frac_r = sim.dt / report.rayleigh_time(sim)
+        frac_r = sim.dt / smallest_rayleigh_time(s, sim.materials, sim.ntypes)
         v_max = max(2.0 * float(kernels.max_speed(s.v)), self._wall_speed(sim))
-        t_hertz = report.hertz_time(sim, v_max) if v_max > 0 and sim.pair is not None else np.inf
+        t_hertz = (hertz_time(*smallest_pair(s, sim.pair.coef), v_max)
+                   if v_max > 0 and sim.pair is not None else np.inf)
         frac_h = sim.dt / t_hertz
         self._values[:] = (frac_r, frac_h, 0.5 * v_max * sim.dt / float(s.radius.min()))
         if self.warn and frac_r > self.rayleigh_limit:
