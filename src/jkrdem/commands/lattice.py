@@ -8,6 +8,7 @@ import numpy as np
 
 from ..core.errors import InputError, unknown
 from .args import check_particle_count, expect, integer, number, options
+from .defaults import DEFAULT_DENSITY, DEFAULT_DIAMETER
 
 LATTICE_STYLES = ("sc", "none")
 
@@ -91,7 +92,6 @@ def create_on_lattice(runner, args) -> None:
         points = points[region.contains(points)]
         rest = args[3:]
     options(runner, "create_atoms", rest, ("units",), lengths=False)
-    from .particles import DEFAULT_DENSITY, DEFAULT_DIAMETER
     if len(points):
         sim.add_particles(points, 0.5 * DEFAULT_DIAMETER, DEFAULT_DENSITY, type=t)
     sim.log(f"created {len(points)} particles on the lattice")

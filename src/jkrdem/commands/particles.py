@@ -7,10 +7,9 @@ from numba import njit
 
 from ..core.errors import InputError, unknown
 from .args import choice, expect, integer, keyword_pairs, number, options, yes_no
+from .defaults import DEFAULT_DENSITY, DEFAULT_DIAMETER
+from .lattice import create_on_lattice
 
-# LAMMPS atom_style sphere defaults, so that a later ``set ... diameter/density`` makes sense
-DEFAULT_DIAMETER = 1.0
-DEFAULT_DENSITY = 1.0
 SET_KEYWORDS = ("diameter", "density", "x", "y", "z", "vx", "vy", "vz",
                 "omegax", "omegay", "omegaz", "type")
 
@@ -19,7 +18,6 @@ def cmd_create_atoms(runner, args):
     usage = "create_atoms T single x y z [units box]"
     if len(args) >= 2 and args[1] != "single":
         if args[1] in ("box", "region"):
-            from .lattice import create_on_lattice
             return create_on_lattice(runner, args)
         if args[1] in ("random", "mesh"):
             raise InputError(f"create_atoms style '{args[1]}' is not available yet",
