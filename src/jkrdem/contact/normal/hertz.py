@@ -13,22 +13,8 @@ from numba import njit
 from ..coefficients import BETA, E_STAR, G_STAR, GT_GN, LIMIT_FORCE, SQRT_5_6, TDAMP
 from .. import fills
 from ..declare import SubModel
+from ._defaults import contact_radius, pulloff_distance, touching  # noqa: F401
 from . import COMMON_KEYWORDS, ELASTIC, LIMIT_FORCE as LIMIT_KEYWORD
-
-
-@njit(cache=True, inline="always")
-def pulloff_distance(R, c):
-    return 0.0
-
-
-@njit(cache=True, inline="always")
-def touching(delta, R, c, was_touching):
-    return delta > 0.0
-
-
-@njit(cache=True, inline="always")
-def contact_radius(delta, R, c, a_prev):
-    return math.sqrt(R * delta)
 
 
 @njit(cache=True, inline="always")

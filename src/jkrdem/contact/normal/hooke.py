@@ -12,6 +12,7 @@ from numba import njit
 from ..coefficients import E_STAR, HOOKE_DAMP, LIMIT_FORCE, TDAMP, V_CHAR
 from .. import fills
 from ..declare import Property, SubModel
+from ._defaults import contact_radius, pulloff_distance, touching  # noqa: F401
 from . import COMMON_KEYWORDS, ELASTIC, LIMIT_FORCE as LIMIT_KEYWORD
 
 
@@ -20,21 +21,6 @@ def _stiffness(R, m, c):
     sr = math.sqrt(R)
     es = c[E_STAR]
     return (16.0 / 15.0) * sr * es * (15.0 * m * c[V_CHAR] ** 2 / (16.0 * sr * es)) ** 0.2
-
-
-@njit(cache=True, inline="always")
-def pulloff_distance(R, c):
-    return 0.0
-
-
-@njit(cache=True, inline="always")
-def touching(delta, R, c, was_touching):
-    return delta > 0.0
-
-
-@njit(cache=True, inline="always")
-def contact_radius(delta, R, c, a_prev):
-    return math.sqrt(R * delta)
 
 
 @njit(cache=True, inline="always")

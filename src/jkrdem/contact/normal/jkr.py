@@ -26,6 +26,7 @@ from numba import njit
 from ..coefficients import BETA, C_JKR, E_STAR, G_STAR, SQRT_5_6, TDAMP, THORNTON, W
 from .. import fills
 from ..declare import SubModel
+from ._defaults import pulloff_distance, touching  # noqa: F401
 from . import ADHESION, ADHESION_ONE_OF, COMMON_KEYWORDS, ELASTIC, friction_limit, jkr_summary
 
 _MAX_NEWTON = 60
@@ -66,16 +67,6 @@ def elastic_force(a, R, c):
     """F_JKR(a), positive = repulsive."""
     es = c[E_STAR]
     return 4.0 * es * a * a * a / (3.0 * R) - 2.0 * es * c[C_JKR] * a * math.sqrt(a)
-
-
-@njit(cache=True, inline="always")
-def pulloff_distance(R, c):
-    return 0.0
-
-
-@njit(cache=True, inline="always")
-def touching(delta, R, c, was_touching):
-    return delta > 0.0
 
 
 @njit(cache=True, inline="always")

@@ -19,8 +19,9 @@ import math
 
 from numba import njit
 
-from ..coefficients import BETA, BREAK_RATIO, C_JKR, E_STAR, SQRT_5_6, TDAMP, G_STAR
-from .jkr import coulomb_force, critical_overlap, elastic_force, spring_force, sqrt_contact_radius  # noqa: F401
+from ..coefficients import BETA, BREAK_RATIO, E_STAR, SQRT_5_6, TDAMP, G_STAR
+from .jkr import (contact_radius, coulomb_force, critical_overlap, elastic_force,  # noqa: F401
+                  spring_force)
 from .. import fills
 from ..declare import Keyword, SubModel
 from . import (ADHESION, ADHESION_ONE_OF, COMMON_KEYWORDS, ELASTIC, critical_overlap as py_critical_overlap,
@@ -37,12 +38,6 @@ def touching(delta, R, c, was_touching):
     if delta >= 0.0:
         return True
     return was_touching and delta >= -pulloff_distance(R, c)
-
-
-@njit(cache=True, inline="always")
-def contact_radius(delta, R, c, a_prev):
-    t = sqrt_contact_radius(delta, R, c[C_JKR], math.sqrt(a_prev))
-    return t * t
 
 
 @njit(cache=True, inline="always")
