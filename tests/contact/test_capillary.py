@@ -110,6 +110,15 @@ def test_capillary_force_while_apart_equals_the_formula(frac):
     assert np.all(f[:, 1:] == 0.0) and f[0, 0] == -f[1, 0]
 
 
+def test_no_liquid_is_dry():
+    """Liquid content 0: no bridge, the force is the Hertz force alone, in contact and apart."""
+    sim = formed(wet_sim(phi=0.0, eta=0.0))
+    assert normal_force_on_1(sim) == pytest.approx(hertz(1e-6, R1 * R2 / (R1 + R2)), rel=1e-12)
+    set_gap(sim, R1, R2, 1e-6)
+    sim.run(1)
+    assert normal_force_on_1(sim) == 0.0
+
+
 def test_no_force_before_first_contact():
     """Within s_rupt but never touched: no bridge, no force (it forms only at contact)."""
     sim = wet_sim()
@@ -341,7 +350,7 @@ def test_script_front_end_reads_liggghts_property_names(tmp_path):
 
 @pytest.mark.parametrize("name, kind, value, match", [
     ("contactAngle", "peratomtype", [190.0], "contactAngle"),
-    ("surfaceLiquidContentInitial", "scalar", 0.0, "surfaceLiquidContentInitial"),
+    ("surfaceLiquidContentInitial", "scalar", -0.01, "surfaceLiquidContentInitial"),
     ("minSeparationDistanceRatio", "scalar", 0.0, "minSeparationDistanceRatio"),
     ("maxSeparationDistanceRatio", "scalar", 0.5, "maxSeparationDistanceRatio"),
 ])

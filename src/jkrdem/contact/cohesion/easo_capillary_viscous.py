@@ -8,7 +8,7 @@ the rupture distance (Lian et al. 1993), θ in radians:
     s_rupt = (1 + θ/2) V^(1/3)
 
 Its volume comes from both particles' surface liquid (content φ = liquid volume per particle
-volume, ``surfaceLiquidContentInitial``; constant, no transfer):
+volume, ``surfaceLiquidContentInitial``; constant, no transfer; φ = 0 is dry: no bridge):
 
     V = ½ V_i (1 − √(1 − r_j²/(r_i + r_j)²)) + ½ V_j (1 − √(1 − r_i²/(r_i + r_j)²)),
     V_i = (4/3) π r_i³ φ
@@ -91,6 +91,8 @@ def _summary(c, R, wall):
     ri, rj = (R, 0.0) if wall else (2.0 * R, 2.0 * R)
     root = 2.0 * ri if wall else ri
     v = _py_volume(c[LIQUID], ri, rj)
+    if v <= 0.0:
+        return "; cohesion easo/capillary/viscous: no liquid (dry)"
     vs = v / ri ** 3
     b = (-0.148 * math.log(vs) - 0.96) * c[THETA] ** 2 - 0.0082 * math.log(vs) + 0.48
     f0 = math.pi * c[SIGMA] * root * (math.exp(b) + 0.0018 * math.log(vs) + 0.078)
@@ -103,7 +105,7 @@ def _summary(c, R, wall):
 DECLARATION = SubModel(
     "cohesion", "easo/capillary/viscous", __name__, keywords=(TANGENTIAL_REDUCE,),
     properties=(
-        Property("surfaceLiquidContentInitial", "scalar", 0.0, False, units="1"),
+        Property("surfaceLiquidContentInitial", "scalar", 0.0, True, units="1"),
         Property("surfaceTension", "scalar", units="force/length"),
         Property("fluidViscosity", "scalar", units="pressure*time"),
         Property("contactAngle", "peratomtype", 0.0, True, 180.0, False, units="degrees"),
@@ -153,6 +155,8 @@ def bridge_volume(phi, ri, rj):
 def surface_force(delta, r, ri, rj, R, m, vn, vt0, vt1, vt2, h, c, dt, update):
     theta = c[THETA]
     volume = bridge_volume(c[LIQUID], ri, rj)
+    if volume <= 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0     # dry: no liquid, no bridge (content 0 allowed)
     if delta >= 0.0:
         s = 0.0
         if update:
