@@ -18,6 +18,7 @@ from .contact.diagnostics import DEEP_OVERLAP, contact_counts, start_overlaps
 from .contact.model import ContactModel
 from .contact.pair import PairInteraction
 from .core.box import Box
+from .core.coarse_graining import CoarseGraining
 from .core.errors import InputError, SimulationError, finite_number, unknown
 from .core.materials import Materials
 from .core.state import ParticleState
@@ -90,7 +91,6 @@ class Simulation:
         self._restart_fix_state: dict[str, tuple[str, dict]] = {}
         self._layout_seen = -1
         self._report_pending = False
-        self.coarse_graining = 1.0   # ``coarsegraining ℓ``: inserted radii and skin are scaled by ℓ
         self.step_plan = StepPlan()  # which passes the integrator fuses (integrate/plan.py)
         self.moved_hint = None       # this step's displacement test, when the drift did it
         self.bad_hint = None         # bad particles this step, when the drift counted them
@@ -121,7 +121,9 @@ class Simulation:
 
     # -- building -------------------------------------------------------------------------
     def set_units(self, name: str) -> None:
-        """``units si|cgs``: the unit system every number is read in (before the box)."""
+        """``units si|cgs``: the unit system every number is read in (before the box). Starts
+        over what depends on it: new materials (``coarse_graining`` back to ℓ = 1), the unit
+        system's default skin and time step."""
         if self.box is not None:
             raise InputError("units must be set before the box is created", command="units")
         self.units = get_units(name)
@@ -245,49 +247,26 @@ class Simulation:
     def set_coarse_graining(self, l: float, model_check: str = "error",
                             adhesion_scaling: str = "linear") -> None:
         """``coarsegraining ℓ [model_check error|warn|off] [adhesion_scaling linear|quadratic]``
-        (contact-models.md §8). Sets ``coarse_graining`` (the insertion commands multiply the
-        radii they insert by it), scales the neighbour skin by ℓ (relative to the previous ℓ, so
-        calling it again does not compound), and multiplies the JKR work of adhesion by ℓ in
-        every coefficient table (``adhesion_scaling quadratic``: by ℓ², which keeps the Bond
-        number F_c/mg). Hertz and Hooke need no change. Rolling friction, bonds and sjkr have no
-        known scaling: ``model_check`` error (default) refuses them, warn warns, off is silent.
-        Each scaling is stated in the log. May come before ``create_box``, as in LIGGGHTS."""
-        import math
-        try:
-            l = float(l)
-        except (TypeError, ValueError):
-            raise InputError(f"coarsegraining needs a number, got '{l}'", token=str(l),
-                             command="coarsegraining") from None
-        if not math.isfinite(l) or l <= 0.0:
-            raise InputError(f"coarsegraining factor must be a finite number > 0, got {l:g}",
-                             token=f"{l:g}", command="coarsegraining")
-        checks = ("error", "warn", "off")
-        if model_check not in checks:
-            raise unknown("model_check value", model_check, checks, command="coarsegraining")
-        powers = {"linear": 1, "quadratic": 2}
-        if adhesion_scaling not in powers:
-            raise unknown("adhesion_scaling value", adhesion_scaling, powers,
-                          command="coarsegraining")
-        old = self.coarse_graining
-        self.coarse_graining = l
+        (contact-models.md §8): :attr:`coarse_graining` becomes that setting (the insertion
+        commands multiply the radii they insert by ℓ), the neighbour skin is scaled by ℓ
+        (relative to the previous ℓ, so calling it again does not compound), and every
+        coefficient table multiplies the JKR work of adhesion by ℓ (``adhesion_scaling
+        quadratic``: by ℓ², which keeps the Bond number F_c/mg). Hertz and Hooke need no change.
+        Rolling friction, bonds and sjkr have no known scaling: ``model_check`` error (default)
+        refuses them, warn warns, off is silent. Each scaling is stated in the log. May come
+        before ``create_box``, as in LIGGGHTS."""
+        cg = CoarseGraining(l, model_check, adhesion_scaling)
+        old = self.coarse_graining.factor
         skin_before = self.neighbor.skin
-        self.neighbor.skin = skin_before / old * l
-        m = self.materials
-        m.coarse_graining, m.adhesion_cg_power, m.cg_model_check = \
-            l, powers[adhesion_scaling], model_check
-        tag = f"coarsegraining {l:g}:"
-        self.log(f"{tag} radii of inserted particles x {l:g}")
-        self.log(f"{tag} neighbour skin {skin_before:g} -> {self.neighbor.skin:g} (x {l:g} "
-                 "of the skin given; a later 'neighbor' command is scaled too)")
-        if adhesion_scaling == "linear":
-            self.log(f"{tag} JKR work of adhesion w x {l:g}, so the pull-off force F_c = 1.5 pi "
-                     f"w R* grows as l^2 = {l * l:g} (Thakur, Ooi & Ahmadian 2016); "
-                     "'adhesion_scaling quadratic' keeps the Bond number instead (w x l^2)")
-        else:
-            self.log(f"{tag} JKR work of adhesion w x l^2 = {l * l:g}, so F_c grows as l^3 "
-                     "like the particle weight (the Bond number F_c/mg is kept)")
-        self.log(f"{tag} hertz and hooke contacts unchanged; rolling friction, cohesion bond "
-                 f"and sjkr have no known scaling (model_check {model_check})")
+        self.neighbor.skin = skin_before / old * cg.factor
+        self.materials.coarse_graining = cg
+        for line in cg.log_lines(skin_before, self.neighbor.skin):
+            self.log(line)
+
+    @property
+    def coarse_graining(self) -> CoarseGraining:
+        """The ``coarsegraining`` setting (ℓ = ``.factor``), kept with the materials."""
+        return self.materials.coarse_graining
 
     def set_velocity(self, rows, v, *, add: bool = False) -> None:
         """``velocity GROUP set vx vy vz``: components given as None are left as they are."""
@@ -549,7 +528,7 @@ class Simulation:
             self.units.name, self.box.lo.tolist(), self.box.hi.tolist(), list(self.box.boundary),
             self.ntypes, self.pair.model.describe() if self.pair else None, mat,
             self.materials.soft_particles, [f.fingerprint() for f in self.fixes.values()],
-            self.neighbor.skin, self.dt, self.coarse_graining], default=_plain)
+            self.neighbor.skin, self.dt, self.coarse_graining.factor], default=_plain)
 
     def _particle_snapshot(self) -> tuple:
         s = self.state

@@ -4,10 +4,16 @@ adhesion ×ℓ (×ℓ² with ``adhesion_scaling quadratic``) in the coefficient 
 walls, hertz unchanged, a log line per scaling, and ``model_check`` for the models without a
 known scaling (rolling friction, bonds, sjkr). The insertion commands read
 ``sim.coarse_graining`` for the radii they insert (not tested here)."""
+import dataclasses
+import json
+
+import h5py
 import pytest
 
 from jkrdem import InputError, Simulation
 from jkrdem.contact import coefficients as C
+from jkrdem.core.coarse_graining import CoarseGraining
+from jkrdem.io import restart
 
 GAMMA = 0.05
 
@@ -44,7 +50,7 @@ def test_jkr_work_of_adhesion_scales_in_pair_and_wall_tables(scaling, power):
     line = "coarsegraining 2" + (f" adhesion_scaling {scaling}" if scaling else "")
     sim = jkr_sim(line)
     w = 2 * GAMMA * 2.0 ** power
-    assert sim.coarse_graining == 2.0
+    assert sim.coarse_graining.factor == 2.0
     assert sim.pair.coef[0, 0, C.W] == pytest.approx(w, rel=1e-15)
     assert sim.fixes["floor"].coef[0, 0, C.W] == pytest.approx(w, rel=1e-15)
     ref = jkr_sim()
@@ -81,8 +87,9 @@ def test_api_call_twice_does_not_compound_and_units_keep_it():
     sim.set_coarse_graining(4.0)
     assert sim.neighbor.skin == pytest.approx(0.004, rel=1e-15)
     sim = sim_after("coarsegraining 2 model_check warn", "units cgs", *BOX)
-    assert sim.coarse_graining == 2.0 and sim.neighbor.skin == pytest.approx(0.2, rel=1e-15)
-    assert sim.materials.coarse_graining == 2.0 and sim.materials.cg_model_check == "warn"
+    assert sim.coarse_graining == CoarseGraining(2.0, model_check="warn")
+    assert sim.neighbor.skin == pytest.approx(0.2, rel=1e-15)
+    assert sim.materials.coarse_graining is sim.coarse_graining      # held in one place
 
 
 ROLLING = ("fix m6 all property/global coefficientRollingFriction peratomtypepair 1 0.1",
@@ -141,3 +148,37 @@ def test_bad_coarsegraining_lines(line, words):
     text = str(err.value)
     assert words in text and "\n" not in text
     assert text.startswith("coarsegraining: ")
+
+
+def test_the_setting_is_one_validated_value():
+    cg = CoarseGraining(2, adhesion_scaling="quadratic")
+    assert cg.factor == 2.0 and isinstance(cg.factor, float) and cg.active
+    assert cg.adhesion_power == 2 and cg.adhesion_factor == 4.0 and cg.volume_factor == 8.0
+    assert not CoarseGraining().active and CoarseGraining().adhesion_factor == 1.0
+    with pytest.raises(InputError, match="finite number > 0"):
+        CoarseGraining(float("nan"))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        cg.factor = 3.0
+
+
+def test_restart_keeps_the_setting_in_the_old_layout(tmp_path):
+    path = tmp_path / "cg.h5"
+    sim = sim_after(*HEAD, "coarsegraining 2 model_check warn adhesion_scaling quadratic", *BOX,
+                    *ATOMS, f"write_restart {path}")
+    with h5py.File(path, "r") as h:
+        assert json.loads(h.attrs["coarse_graining"]) == [2.0, 2.0, 2, "warn"]
+    back = sim_after(f"read_restart {path}")
+    assert back.coarse_graining == sim.coarse_graining
+    assert back.neighbor.skin == sim.neighbor.skin
+
+
+def test_restart_with_two_factors_takes_the_adhesion_one(tmp_path):
+    """Older versions held ℓ twice; files where the two differ still read."""
+    path = tmp_path / "cg.h5"
+    sim_after(*HEAD, "coarsegraining 2", *BOX, *ATOMS, f"write_restart {path}")
+    with h5py.File(path, "r+") as h:
+        h.attrs["coarse_graining"] = json.dumps([3.0, 2.0, 1, "error"])
+    restart.seal_restart(path)
+    back = sim_after(f"read_restart {path}")
+    assert back.coarse_graining == CoarseGraining(2.0)
+    assert any("differs from 2 for adhesion" in m for m in back.messages)

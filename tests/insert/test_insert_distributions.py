@@ -38,7 +38,7 @@ def truncated_lognormal(mu, sigma):
 def inserted_radii(radius_words: str, n=N, cg=1.0):
     """Insert n particles (no overlap check) with the given radius words; their radii."""
     sim = box_sim(boundary="f f f", hi=(0.1, 0.1, 0.1))
-    sim.coarse_graining = cg
+    sim.set_coarse_graining(cg)
     commands(sim, f"""
         fix pts all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius {radius_words}
         fix pdd all particledistribution/discrete 15485867 1 pts 1.0

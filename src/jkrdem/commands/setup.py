@@ -13,14 +13,11 @@ def cmd_units(runner, args):
     expect(args, 1, "units si|cgs")
     sim = runner.sim
     cg = sim.coarse_graining
-    m = sim.materials
-    kept = (m.cg_model_check, "quadratic" if m.adhesion_cg_power == 2 else "linear")
     sim.set_units(args[0])
-    if cg != 1.0:
+    if cg.active:
         # set_units starts new materials and a new list with the unit system's default skin:
         # a coarsegraining given before 'units' applies to those again
-        sim.coarse_graining = 1.0
-        sim.set_coarse_graining(cg, *kept)
+        sim.set_coarse_graining(cg.factor, cg.model_check, cg.adhesion_scaling)
 
 
 def cmd_coarsegraining(runner, args):
@@ -320,7 +317,7 @@ def cmd_neighbor(runner, args):
     if style == "nsq":
         runner.note("neighbor nsq", "note: 'neighbor ... nsq' builds the list with cell grids "
                     "as 'bin' does (same pairs, O(N))")
-    cg = runner.sim.coarse_graining
+    cg = runner.sim.coarse_graining.factor
     if cg != 1.0 and skin >= 0:
         # coarse-graining scales the skin (spec §8), whether it came before or after this line
         runner.sim.log(f"neighbor: skin {skin:g} x coarsegraining {cg:g} = {skin * cg:g}")

@@ -62,8 +62,7 @@ def adhesion(model, materials, ntypes: int) -> np.ndarray:
 def jkr(model, materials, ntypes: int, coef: np.ndarray) -> None:
     """w and C = sqrt(2πw/E*), w scaled by ℓ (or ℓ²) under coarse-graining (spec §8)."""
     elastic(model, materials, ntypes, coef)
-    w = adhesion(model, materials, ntypes) * materials.coarse_graining ** \
-        materials.adhesion_cg_power
+    w = adhesion(model, materials, ntypes) * materials.coarse_graining.adhesion_factor
     coef[..., C.W] = w
     coef[..., C.C_JKR] = np.sqrt(2.0 * math.pi * w / coef[..., C.E_STAR])
 

@@ -44,14 +44,14 @@ class PairInteraction:
         """``coarsegraining ... model_check warn``: one warning per model part without a known
         scaling, for the pair model and every wall model (``error`` refuses them in the
         coefficient table, ``off`` says nothing)."""
-        m = sim.materials
-        if m.coarse_graining == 1.0 or m.cg_model_check != "warn":
+        cg = sim.materials.coarse_graining
+        if not cg.active or cg.model_check != "warn":
             return
         models = [self.model] + [f.model for f in sim.fixes.values()
                                  if isinstance(getattr(f, "model", None), ContactModel)]
         for model in models:
             for issue in coarse_graining_issues(model):
-                sim.warn(f"coarsegraining {m.coarse_graining:g}: {issue} has no known "
+                sim.warn(f"coarsegraining {cg.factor:g}: {issue} has no known "
                          "coarse-graining scaling; it runs unscaled (model_check warn)")
 
     def reach(self, r_max: float) -> float:

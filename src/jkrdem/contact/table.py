@@ -1,10 +1,10 @@
 """Turn a validated :class:`ContactModel` and the material properties into the coefficient
 table the kernels read, checking once, up front, that every property the model needs exists.
 
-Coarse-graining (spec §8) enters here, through ``Materials.coarse_graining`` (set by
-``Simulation.set_coarse_graining``), so pairs and walls get the same scaled table: the JKR work
-of adhesion is multiplied by ℓ (or ℓ² with ``adhesion_scaling quadratic``); models with no known
-scaling follow ``model_check``."""
+Coarse-graining (spec §8) enters here, through ``Materials.coarse_graining`` (a
+:class:`~jkrdem.core.coarse_graining.CoarseGraining`), so pairs and walls get the same scaled
+table: the JKR work of adhesion is multiplied by ℓ (or ℓ² with ``adhesion_scaling quadratic``);
+models with no known scaling follow ``model_check``."""
 from __future__ import annotations
 
 import numpy as np
@@ -47,12 +47,12 @@ def check_coarse_graining(model: ContactModel, materials: Materials) -> None:
     (``warn`` is said by the pair interaction, which can log; ``off`` says nothing.)"""
     cg = materials.coarse_graining
     issues = coarse_graining_issues(model)
-    if cg == 1.0 or not issues or materials.cg_model_check != "error":
+    if not cg.active or not issues or cg.model_check != "error":
         return
-    raise InputError(f"coarsegraining {cg:g}: {' and '.join(issues)} of 'model {model.normal}' "
-                     "has no known coarse-graining scaling; add 'model_check warn' (or off) to "
-                     "the coarsegraining command to run it anyway", token=issues[0].split()[-1],
-                     suggestion="")
+    raise InputError(f"coarsegraining {cg.factor:g}: {' and '.join(issues)} of "
+                     f"'model {model.normal}' has no known coarse-graining scaling; add "
+                     "'model_check warn' (or off) to the coarsegraining command to run it "
+                     "anyway", token=issues[0].split()[-1], suggestion="")
 
 
 def max_reach(model: ContactModel, coef: np.ndarray, r_max: float,

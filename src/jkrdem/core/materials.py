@@ -12,6 +12,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .coarse_graining import CoarseGraining
 from .errors import InputError, PhysicsError, unknown
 from .units import UnitSystem, get_units
 
@@ -156,16 +157,14 @@ class Materials:
     on Young's modulus into a warning. It may be switched after the modulus is set, which is why
     :meth:`validate` re-checks that limit.
 
-    ``coarse_graining`` (ℓ), ``adhesion_cg_power`` and ``cg_model_check`` are set by
-    ``Simulation.set_coarse_graining`` (spec §8) and read when the contact coefficient tables
-    are built (pairs and walls alike): the JKR work of adhesion becomes w·ℓ^power.
+    ``coarse_graining`` (ℓ, spec §8) is set by ``Simulation.set_coarse_graining`` and lives
+    here because the contact coefficient tables are built from the materials (pairs and walls
+    alike): the JKR work of adhesion becomes w·ℓ^power.
     """
 
     units: UnitSystem
     soft_particles: bool = False
-    coarse_graining: float = 1.0
-    adhesion_cg_power: int = 1
-    cg_model_check: str = "error"
+    coarse_graining: CoarseGraining = CoarseGraining()
     warnings: list[str] = field(default_factory=list, init=False)
     _values: dict[str, np.ndarray] = field(default_factory=dict, init=False)
     _used: set[str] = field(default_factory=set, init=False)

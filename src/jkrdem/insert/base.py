@@ -168,7 +168,7 @@ class InsertFix(Fix):
             self._next = -1
 
     def _insert(self, sim, n: int, step: int) -> int:
-        cg = float(getattr(sim, "coarse_graining", 1.0))
+        cg = sim.coarse_graining.factor
         r, rho, types, _ = self._dist.draw(n, cg)
         x = self._place(sim, r)
         ok = np.isfinite(x[:, 0])

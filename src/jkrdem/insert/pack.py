@@ -94,7 +94,7 @@ class InsertPack(RegionPlacement, InsertFix):
     def _count(self, sim) -> int:
         s = sim.state
         held = inside(self._reg, s.x, s.radius if self.all_in else None)
-        cg3 = float(getattr(sim, "coarse_graining", 1.0)) ** 3
+        cg3 = sim.coarse_graining.volume_factor
         if self.target == "particles_in_region":
             return self.target_value - int(held.sum())
         if self.target == "volumefraction_region":

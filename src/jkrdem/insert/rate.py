@@ -51,7 +51,7 @@ class RateInsert(InsertFix):
         self._per: float | None = None
 
     def _prepare(self, sim) -> None:
-        m = self._dist.mass_expect * float(getattr(sim, "coarse_graining", 1.0)) ** 3
+        m = self._dist.mass_expect * sim.coarse_graining.volume_factor
         if self._ntotal is None:
             if self.nparticles is not None:
                 self._ntotal = self.nparticles if math.isinf(self.nparticles) else int(self.nparticles)
@@ -77,7 +77,7 @@ class RateInsert(InsertFix):
         return f" of {self._ntotal:g}" if self._ntotal is not None else ""
 
     def _describe(self, sim) -> str:
-        m = self._dist.mass_expect * float(getattr(sim, "coarse_graining", 1.0)) ** 3
+        m = self._dist.mass_expect * sim.coarse_graining.volume_factor
         rate = self._per / (self._every * sim.dt)
         total = "no limit" if math.isinf(self._ntotal) else f"{self._ntotal} particles"
         return (f"{self._per:.6g} particles every {self._every} steps from step {self._next} "

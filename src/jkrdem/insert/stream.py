@@ -118,7 +118,7 @@ class InsertStream(RateInsert):
     def _prepare(self, sim) -> None:
         self._default_every(sim)
         super()._prepare(sim)
-        cg = float(getattr(sim, "coarse_graining", 1.0))
+        cg = sim.coarse_graining.factor
         r_max = self._dist.max_radius * cg
         if self._stream[1] < 3.0 * r_max:
             raise InputError(f"{self.id}: the extruded slab ({self._stream[1]:g} deep) must be at "

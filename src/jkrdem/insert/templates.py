@@ -70,7 +70,7 @@ class ParticleTemplateSphere(Fix):
         if self.atom_type > sim.ntypes:
             raise InputError(f"particle template {self.id}: atom_type {self.atom_type} is not "
                              f"one of the box's types 1..{sim.ntypes}", token=str(self.atom_type))
-        cg = float(getattr(sim, "coarse_graining", 1.0))
+        cg = sim.coarse_graining.factor
         if self.volume_limit is not None and self.volume_expect * cg ** 3 < self.volume_limit:
             raise InputError(f"particle template {self.id}: expected particle volume "
                              f"{self.volume_expect * cg ** 3:g} is below volume_limit "

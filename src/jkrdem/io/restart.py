@@ -159,9 +159,10 @@ def _fill(sim, h) -> None:
     a["step"], a["time"], a["dt"] = sim.step, sim.time, sim.dt
     a["units"], a["ntypes"] = sim.units.name, sim.ntypes
     a["soft_particles"] = sim.materials.soft_particles
-    m = sim.materials
-    a["coarse_graining"] = json.dumps([sim.coarse_graining, m.coarse_graining,
-                                       m.adhesion_cg_power, m.cg_model_check])
+    cg = sim.coarse_graining
+    # ℓ twice: the layout of the files written when Simulation and Materials each held it
+    a["coarse_graining"] = json.dumps([cg.factor, cg.factor, cg.adhesion_power,
+                                       cg.model_check])
     a["pair_model"] = sim.pair.model.describe() if sim.pair is not None else ""
     a["groups"] = json.dumps(sim.groups)
     a["resume_fingerprint"] = resume
@@ -329,8 +330,7 @@ def _apply(sim, r) -> None:
     m = sim.materials
     m.soft_particles = r.soft_particles
     if r.coarse_graining is not None:     # the skin stored below is scaled already
-        (sim.coarse_graining, m.coarse_graining, m.adhesion_cg_power,
-         m.cg_model_check) = r.coarse_graining
+        m.coarse_graining = _coarse_graining(sim, *r.coarse_graining)
     m._values.update(r.materials)
     s = sim.state
     d = r.particles
@@ -362,6 +362,18 @@ def _apply(sim, r) -> None:
     sim._restart_fix_state = r.fixes
     sim._resume = (r.fingerprint, sim._particle_snapshot()) if r.fingerprint and current \
         else None
+
+
+def _coarse_graining(sim, radii: float, adhesion: float, power: int, check: str):
+    """The stored setting. Its two factors can differ in a file of an older version, which kept
+    ℓ for the radii and skin on Simulation and for adhesion on Materials (``set_units`` reset
+    only the second): the adhesion one wins, as the stored forces were computed with it."""
+    from ..core.coarse_graining import ADHESION_POWERS, CoarseGraining
+    if radii != adhesion:
+        sim.warn(f"restart: coarse-graining factor {radii:g} for inserted radii differs from "
+                 f"{adhesion:g} for adhesion; both are {adhesion:g} from now on")
+    scaling = next(name for name, p in ADHESION_POWERS.items() if p == power)
+    return CoarseGraining(adhesion, check, scaling)
 
 
 def _write_fix_state(parent, fix_id: str, style: str, state: dict) -> None:

@@ -272,7 +272,7 @@ class MassflowMesh(Fix):
         if self.file is None and not self.screen:
             return
         s = sim.state
-        cg = float(getattr(sim, "coarse_graining", 1.0))
+        cg = sim.coarse_graining.factor
         cols = [s.id[rows].astype(np.float64)]
         if self.write_time:
             cols.append(np.full(rows.size, (sim.step + 1) * sim.dt))
