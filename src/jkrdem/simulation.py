@@ -27,6 +27,7 @@ from .integrate import kernels
 from .neighbor import carry
 from .integrate.fixes import Fix
 from .integrate.plan import StepPlan, plan_step
+from .io.resume import ResumePoint
 from .neighbor import NeighborList
 from .parallel import ThreadAdvisor
 from .walls.primitive import fuse_primitive_walls
@@ -39,11 +40,6 @@ _SERIAL_BELOW = 2000
 EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass", "density", "image")
 _MAX_GROUPS = 32
 _NO_OUTPUT = 1 << 62
-
-
-def _plain(value):
-    """JSON fallback for fingerprints: arrays as lists, anything else by its repr."""
-    return value.tolist() if isinstance(value, np.ndarray) else repr(value)
 
 
 class Simulation:
@@ -86,7 +82,7 @@ class Simulation:
         self.check_mode = False      # ``jkrdem check``: runs validate and set up, nothing more
         self.log_stream = None       # a text file that receives every log line (log.jkrdem)
         self.script_progress = None  # report.ScriptProgress while a script of known length runs
-        self._resume = None          # what the forces were computed for (see _can_resume)
+        self._resume: ResumePoint | None = None   # what the forces were computed for
         # fix state read from a restart, handed to a fix declared again with the same ID and style
         self._restart_fix_state: dict[str, tuple[str, dict]] = {}
         self._layout_seen = -1
@@ -482,7 +478,7 @@ class Simulation:
                 out.end_run(self)
             if steps:
                 report.run_summary(self, steps, time.perf_counter() - start)
-            self._remember_resume_point()
+            self._resume = ResumePoint.now(self)
         finally:
             self._make_pending_kick()       # an interrupted run leaves a consistent state
             self._run_end = 0
@@ -518,37 +514,18 @@ class Simulation:
         self._hook_cache.clear()
         self._next_output = None
 
-    # -- resuming without recomputing -----------------------------------------------------
-    def fingerprint(self) -> str:
-        """Everything the forces depend on besides the particle arrays, as a canonical string:
-        if it and the arrays are unchanged since the last step, the forces still hold."""
-        import json
-        mat = {k: v.tolist() for k, v in sorted(self.materials._values.items())}
-        return json.dumps([
-            self.units.name, self.box.lo.tolist(), self.box.hi.tolist(), list(self.box.boundary),
-            self.ntypes, self.pair.model.describe() if self.pair else None, mat,
-            self.materials.soft_particles, [f.fingerprint() for f in self.fixes.values()],
-            self.neighbor.skin, self.dt, self.coarse_graining.factor], default=_plain)
+    # -- resuming without recomputing (io/resume.py) ------------------------------------
+    def resume_fingerprint(self) -> str:
+        """What a restart stores so that the next run may go on from its forces: the
+        fingerprint they were computed with, '' when the particles changed since (a ``set`` or
+        ``create_atoms`` after the last run means the next run recomputes them)."""
+        point = self._resume
+        return point.fingerprint if point is not None and point.particles_unchanged(self) else ""
 
-    def _particle_snapshot(self) -> tuple:
-        s = self.state
-        return (s.layout_version, s.x.copy(), s.v.copy(), s.omega.copy(), s.radius.copy(),
-                s.mass.copy(), s.type.copy())
-
-    def _remember_resume_point(self) -> None:
-        self._resume = (self.fingerprint(), self._particle_snapshot())
-
-    def _can_resume(self) -> bool:
-        """True when nothing changed since the last step (or the restart file): then a new run
-        goes on from the stored forces and neighbour list, so ``run N; run N`` equals ``run 2N``
-        bit for bit (LAMMPS recomputes here, which changes the last digits)."""
-        if self._resume is None:
-            return False
-        fp, snap = self._resume
-        now = self._particle_snapshot()
-        if fp != self.fingerprint() or snap[0] != now[0]:
-            return False
-        return all(np.array_equal(a, b) for a, b in zip(snap[1:], now[1:]))
+    def resume_from(self, fingerprint: str) -> None:
+        """The forces and list just read from a restart were computed with ``fingerprint``
+        ('': they must be recomputed) for the particles as they are now."""
+        self._resume = ResumePoint.now(self, fingerprint) if fingerprint else None
 
 
     def _setup(self) -> None:
@@ -592,7 +569,9 @@ class Simulation:
             self._check_fits_box(s.radius)
             self._check_image_range()
         self._particles_changed()
-        if not self._can_resume():
+        # nothing changed since the last step (or the restart file): go on from its forces,
+        # so that ``run N; run N`` equals ``run 2N`` bit for bit
+        if self._resume is None or not self._resume.holds(self):
             self.neighbor.build(self.state, self.box, self.threads_now, drop_lost=True)
             self._warn_deep_overlaps()
             self._compute_forces(update=False)

@@ -145,15 +145,6 @@ def _new_temp(path: Path) -> tuple[int, str]:
 def _fill(sim, h) -> None:
     from .. import __version__
     s = sim.state
-    # the forces stored go on only if the particles are still those they were computed for
-    # (a 'set' or 'create_atoms' after the last run means the next run recomputes them)
-    resume = ""
-    if sim._resume is not None:
-        fingerprint, snapshot = sim._resume
-        now = sim._particle_snapshot()
-        if snapshot[0] == now[0] and all(np.array_equal(a, b)
-                                         for a, b in zip(snapshot[1:], now[1:])):
-            resume = fingerprint
     a = h.attrs
     a["format"], a["format_version"], a["jkrdem_version"] = FORMAT, FORMAT_VERSION, __version__
     a["step"], a["time"], a["dt"] = sim.step, sim.time, sim.dt
@@ -165,7 +156,7 @@ def _fill(sim, h) -> None:
                                        cg.model_check])
     a["pair_model"] = sim.pair.model.describe() if sim.pair is not None else ""
     a["groups"] = json.dumps(sim.groups)
-    a["resume_fingerprint"] = resume
+    a["resume_fingerprint"] = sim.resume_fingerprint()
     box = h.create_group("box")
     for name in ("lo", "hi", "initial_lo", "initial_hi"):
         box[name] = getattr(sim.box, name)
@@ -360,8 +351,7 @@ def _apply(sim, r) -> None:
     sim.neighbor = nl
     sim.step, sim.time, sim.dt = r.step, r.time, r.dt
     sim._restart_fix_state = r.fixes
-    sim._resume = (r.fingerprint, sim._particle_snapshot()) if r.fingerprint and current \
-        else None
+    sim.resume_from(r.fingerprint if current else "")
 
 
 def _coarse_graining(sim, radii: float, adhesion: float, power: int, check: str):
