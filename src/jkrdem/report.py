@@ -203,8 +203,7 @@ def report_setup(sim) -> None:
         return
     key = (sim.pair.model if sim.pair else None, sim.dt, sim.ntypes,
            tuple((f.id, getattr(f, "model", None)) for f in sim.fixes.values()))
-    if key != sim._summary_key:
-        sim._summary_key = key
+    if sim.summary_changed(key):
         typical = typical_radius(sim, )
         if sim.pair is not None:
             sim.log(f"contact model: {sim.pair.model.describe()}")

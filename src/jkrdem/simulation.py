@@ -70,8 +70,8 @@ class Simulation:
         self.time = 0.0
         self.messages: list[str] = []
         self._warned: set[str] = set()
-        self._summary_key = None
-        self._front_end = None   # created on first command()
+        self._summary_key = None     # what the last start-up summary described
+        self._front_end = None       # the command translator, made by command_runner()
         # None: all cores numba sees, but one thread below _SERIAL_BELOW particles
         self.threads: int | None = None
         self._advisor = None
@@ -83,8 +83,7 @@ class Simulation:
         self.log_stream = None       # a text file that receives every log line (log.jkrdem)
         self.script_progress = None  # report.ScriptProgress while a script of known length runs
         self._resume: ResumePoint | None = None   # what the forces were computed for
-        # fix state read from a restart, handed to a fix declared again with the same ID and style
-        self._restart_fix_state: dict[str, tuple[str, dict]] = {}
+        self._restart_fix_state: dict[str, tuple[str, dict]] = {}   # see keep_fix_states
         self._layout_seen = -1
         self._report_pending = False
         self.step_plan = StepPlan()  # which passes the integrator fuses (integrate/plan.py)
@@ -114,6 +113,14 @@ class Simulation:
             return
         self._warned.add(text)
         self.log(f"WARNING: {text}")
+
+    def summary_changed(self, key) -> bool:
+        """Whether the start-up summary of the models described by ``key`` is new (then it is
+        remembered): a run whose models did not change does not log them again."""
+        if key == self._summary_key:
+            return False
+        self._summary_key = key
+        return True
 
     # -- building -------------------------------------------------------------------------
     def set_units(self, name: str) -> None:
@@ -287,6 +294,12 @@ class Simulation:
             fix.load_state(saved[1])
         return fix
 
+    def keep_fix_states(self, states: dict[str, tuple[str, dict]]) -> None:
+        """Fix state read from a restart, as {fix ID: (style class name, state)}: the script
+        declares its fixes again after ``read_restart``, and each one declared with the same
+        ID and style takes its state back in :meth:`add_fix`."""
+        self._restart_fix_state = dict(states)
+
     def unfix(self, fix_id: str) -> None:
         """``unfix ID``: remove a fix (its per-particle fields go with it)."""
         if fix_id not in self.fixes:
@@ -358,39 +371,54 @@ class Simulation:
 
     # -- running --------------------------------------------------------------------------
     # -- the script language (LAMMPS Python module semantics) ----------------------------
-    def _script_runner(self):
+    # (imported where first used: importing the core does not load the script layer)
+    def command_runner(self):
+        """The translator of commands into calls on this simulation (``commands/``), made on
+        first use and shared by every script front end of it."""
+        if self._front_end is None:
+            from .commands import CommandRunner
+            self._front_end = CommandRunner(self)
+        return self._front_end
+
+    def script_runner(self):
         """The script front end these calls share with ``jkrdem run`` (one implementation:
         variables, ``$``-substitution, ``include``, ``if``, ``jump``/``label``, ``print``,
-        ``&`` continuation)."""
+        ``&`` continuation): the first one made on this simulation, else a new one."""
         if self._script is None:
             from .script.runner import ScriptRunner
-            ScriptRunner(self, thermo=False)        # registers itself as self._script
+            ScriptRunner(self, thermo=False)        # adopted by use_script_runner
         return self._script
+
+    def use_script_runner(self, runner) -> None:
+        """Each new script front end says so here: the first one also runs the lines of
+        :meth:`command` and :meth:`file`, so that they see its variables."""
+        if self._script is None:
+            self._script = runner
 
     def command(self, line: str) -> None:
         """Run one line of the script language, as the LAMMPS Python module's ``command``;
         a mistake raises :class:`jkrdem.InputError` (``command: message``)."""
-        self._script_runner().run_text(line, None)
+        self.script_runner().run_text(line, None)
 
     def commands_list(self, lines: Iterable[str]) -> None:
         """Run several lines in order (LAMMPS ``commands_list``); a line ending in ``&`` goes
         on in the next, as in a script."""
-        self._script_runner().run_text("\n".join(lines), "<commands_list>")
+        self.script_runner().run_text("\n".join(lines), "<commands_list>")
 
     def commands_string(self, text: str) -> None:
         """Run a block of lines, as if it were a script (LAMMPS ``commands_string``)."""
-        self._script_runner().run_text(text, "<commands_string>")
+        self.script_runner().run_text(text, "<commands_string>")
 
     def file(self, path: str) -> None:
         """Run an input script file (LAMMPS ``file``); relative names inside it are found
         from the working folder, then from the script's folder."""
-        self._script_runner().run_file(path)
+        self.script_runner().run_file(path)
 
     def extract_variable(self, name: str):
         """A variable's value now: float for equal-style (and index/loop/string values that
         are numbers), str for other string values, a numpy array by particle id for atom-style
         (LAMMPS ``extract_variable``)."""
-        store = self._script_runner().variables
+        store = self.script_runner().variables
         if name not in store.names():
             raise unknown("variable", name, store.names())
         if store.style(name) == "atom":

@@ -41,7 +41,7 @@ class LineFile:
 def variables_of(sim):
     """The script variables ``$`` refers to (those of the script front end)."""
     if sim.variables is None:
-        sim._script_runner()
+        sim.script_runner()
     return sim.variables
 
 

@@ -350,7 +350,7 @@ def _apply(sim, r) -> None:
     nl._layout_built = s.layout_version if current else s.layout_version - 1
     sim.neighbor = nl
     sim.step, sim.time, sim.dt = r.step, r.time, r.dt
-    sim._restart_fix_state = r.fixes
+    sim.keep_fix_states(r.fixes)
     sim.resume_from(r.fingerprint if current else "")
 
 

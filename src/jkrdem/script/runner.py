@@ -62,15 +62,11 @@ class ScriptRunner:
 
     def __init__(self, sim, variables: dict[str, list[str]] | None = None, *,
                  check: bool = False, thermo: bool = True):
-        from ..commands import CommandRunner
         self.sim = sim
         self.variables = Variables(sim, variables)
         sim.variables = self.variables
-        if sim._front_end is None:
-            sim._front_end = CommandRunner(sim)
-        self.commands = sim._front_end
-        if getattr(sim, "_script", None) is None:
-            sim._script = self       # Simulation.command() runs its lines here too
+        self.commands = sim.command_runner()
+        sim.use_script_runner(self)     # the first one runs Simulation.command()'s lines too
         # scripts print thermo at the start and end of every run even without a thermo
         # command, as LAMMPS does (the Python API, ``thermo=False``, stays quiet unless asked)
         if thermo:
