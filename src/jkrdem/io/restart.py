@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.coarse_graining import ADHESION_POWERS, CoarseGraining
 from ..core.errors import InputError
 from . import restart_check
 
@@ -354,11 +355,11 @@ def _apply(sim, r) -> None:
     sim.resume_from(r.fingerprint if current else "")
 
 
-def _coarse_graining(sim, radii: float, adhesion: float, power: int, check: str):
+def _coarse_graining(sim, radii: float, adhesion: float, power: int,
+                     check: str) -> CoarseGraining:
     """The stored setting. Its two factors can differ in a file of an older version, which kept
     ℓ for the radii and skin on Simulation and for adhesion on Materials (``set_units`` reset
     only the second): the adhesion one wins, as the stored forces were computed with it."""
-    from ..core.coarse_graining import ADHESION_POWERS, CoarseGraining
     if radii != adhesion:
         sim.warn(f"restart: coarse-graining factor {radii:g} for inserted radii differs from "
                  f"{adhesion:g} for adhesion; both are {adhesion:g} from now on")
