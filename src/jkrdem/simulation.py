@@ -18,6 +18,7 @@ from .contact.diagnostics import DEEP_OVERLAP, contact_counts, start_overlaps
 from .contact.model import ContactModel
 from .contact.pair import PairInteraction
 from .core.box import Box
+from .core.coarse_graining import CoarseGraining
 from .core.errors import InputError, SimulationError, finite_number, unknown
 from .core.materials import Materials
 from .core.state import ParticleState
@@ -26,6 +27,7 @@ from .integrate import kernels
 from .neighbor import carry
 from .integrate.fixes import Fix
 from .integrate.plan import StepPlan, plan_step
+from .io.resume import ResumePoint
 from .neighbor import NeighborList
 from .parallel import ThreadAdvisor
 from .walls.primitive import fuse_primitive_walls
@@ -38,11 +40,6 @@ _SERIAL_BELOW = 2000
 EXTRACTABLE = ("id", "type", "x", "v", "omega", "f", "torque", "radius", "mass", "density", "image")
 _MAX_GROUPS = 32
 _NO_OUTPUT = 1 << 62
-
-
-def _plain(value):
-    """JSON fallback for fingerprints: arrays as lists, anything else by its repr."""
-    return value.tolist() if isinstance(value, np.ndarray) else repr(value)
 
 
 class Simulation:
@@ -73,8 +70,8 @@ class Simulation:
         self.time = 0.0
         self.messages: list[str] = []
         self._warned: set[str] = set()
-        self._summary_key = None
-        self._front_end = None   # created on first command()
+        self._summary_key = None     # what the last start-up summary described
+        self._front_end = None       # the command translator, made by command_runner()
         # None: all cores numba sees, but one thread below _SERIAL_BELOW particles
         self.threads: int | None = None
         self._advisor = None
@@ -85,12 +82,10 @@ class Simulation:
         self.check_mode = False      # ``jkrdem check``: runs validate and set up, nothing more
         self.log_stream = None       # a text file that receives every log line (log.jkrdem)
         self.script_progress = None  # report.ScriptProgress while a script of known length runs
-        self._resume = None          # what the forces were computed for (see _can_resume)
-        # fix state read from a restart, handed to a fix declared again with the same ID and style
-        self._restart_fix_state: dict[str, tuple[str, dict]] = {}
+        self._resume: ResumePoint | None = None   # what the forces were computed for
+        self._restart_fix_state: dict[str, tuple[str, dict]] = {}   # see keep_fix_states
         self._layout_seen = -1
         self._report_pending = False
-        self.coarse_graining = 1.0   # ``coarsegraining ℓ``: inserted radii and skin are scaled by ℓ
         self.step_plan = StepPlan()  # which passes the integrator fuses (integrate/plan.py)
         self.moved_hint = None       # this step's displacement test, when the drift did it
         self.bad_hint = None         # bad particles this step, when the drift counted them
@@ -119,9 +114,19 @@ class Simulation:
         self._warned.add(text)
         self.log(f"WARNING: {text}")
 
+    def summary_changed(self, key) -> bool:
+        """Whether the start-up summary of the models described by ``key`` is new (then it is
+        remembered): a run whose models did not change does not log them again."""
+        if key == self._summary_key:
+            return False
+        self._summary_key = key
+        return True
+
     # -- building -------------------------------------------------------------------------
     def set_units(self, name: str) -> None:
-        """``units si|cgs``: the unit system every number is read in (before the box)."""
+        """``units si|cgs``: the unit system every number is read in (before the box). Starts
+        over what depends on it: new materials (``coarse_graining`` back to ℓ = 1), the unit
+        system's default skin and time step."""
         if self.box is not None:
             raise InputError("units must be set before the box is created", command="units")
         self.units = get_units(name)
@@ -245,49 +250,26 @@ class Simulation:
     def set_coarse_graining(self, l: float, model_check: str = "error",
                             adhesion_scaling: str = "linear") -> None:
         """``coarsegraining ℓ [model_check error|warn|off] [adhesion_scaling linear|quadratic]``
-        (contact-models.md §8). Sets ``coarse_graining`` (the insertion commands multiply the
-        radii they insert by it), scales the neighbour skin by ℓ (relative to the previous ℓ, so
-        calling it again does not compound), and multiplies the JKR work of adhesion by ℓ in
-        every coefficient table (``adhesion_scaling quadratic``: by ℓ², which keeps the Bond
-        number F_c/mg). Hertz and Hooke need no change. Rolling friction, bonds and sjkr have no
-        known scaling: ``model_check`` error (default) refuses them, warn warns, off is silent.
-        Each scaling is stated in the log. May come before ``create_box``, as in LIGGGHTS."""
-        import math
-        try:
-            l = float(l)
-        except (TypeError, ValueError):
-            raise InputError(f"coarsegraining needs a number, got '{l}'", token=str(l),
-                             command="coarsegraining") from None
-        if not math.isfinite(l) or l <= 0.0:
-            raise InputError(f"coarsegraining factor must be a finite number > 0, got {l:g}",
-                             token=f"{l:g}", command="coarsegraining")
-        checks = ("error", "warn", "off")
-        if model_check not in checks:
-            raise unknown("model_check value", model_check, checks, command="coarsegraining")
-        powers = {"linear": 1, "quadratic": 2}
-        if adhesion_scaling not in powers:
-            raise unknown("adhesion_scaling value", adhesion_scaling, powers,
-                          command="coarsegraining")
-        old = self.coarse_graining
-        self.coarse_graining = l
+        (contact-models.md §8): :attr:`coarse_graining` becomes that setting (the insertion
+        commands multiply the radii they insert by ℓ), the neighbour skin is scaled by ℓ
+        (relative to the previous ℓ, so calling it again does not compound), and every
+        coefficient table multiplies the JKR work of adhesion by ℓ (``adhesion_scaling
+        quadratic``: by ℓ², which keeps the Bond number F_c/mg). Hertz and Hooke need no change.
+        Rolling friction, bonds and sjkr have no known scaling: ``model_check`` error (default)
+        refuses them, warn warns, off is silent. Each scaling is stated in the log. May come
+        before ``create_box``, as in LIGGGHTS."""
+        cg = CoarseGraining(l, model_check, adhesion_scaling)
+        old = self.coarse_graining.factor
         skin_before = self.neighbor.skin
-        self.neighbor.skin = skin_before / old * l
-        m = self.materials
-        m.coarse_graining, m.adhesion_cg_power, m.cg_model_check = \
-            l, powers[adhesion_scaling], model_check
-        tag = f"coarsegraining {l:g}:"
-        self.log(f"{tag} radii of inserted particles x {l:g}")
-        self.log(f"{tag} neighbour skin {skin_before:g} -> {self.neighbor.skin:g} (x {l:g} "
-                 "of the skin given; a later 'neighbor' command is scaled too)")
-        if adhesion_scaling == "linear":
-            self.log(f"{tag} JKR work of adhesion w x {l:g}, so the pull-off force F_c = 1.5 pi "
-                     f"w R* grows as l^2 = {l * l:g} (Thakur, Ooi & Ahmadian 2016); "
-                     "'adhesion_scaling quadratic' keeps the Bond number instead (w x l^2)")
-        else:
-            self.log(f"{tag} JKR work of adhesion w x l^2 = {l * l:g}, so F_c grows as l^3 "
-                     "like the particle weight (the Bond number F_c/mg is kept)")
-        self.log(f"{tag} hertz and hooke contacts unchanged; rolling friction, cohesion bond "
-                 f"and sjkr have no known scaling (model_check {model_check})")
+        self.neighbor.skin = skin_before / old * cg.factor
+        self.materials.coarse_graining = cg
+        for line in cg.log_lines(skin_before, self.neighbor.skin):
+            self.log(line)
+
+    @property
+    def coarse_graining(self) -> CoarseGraining:
+        """The ``coarsegraining`` setting (ℓ = ``.factor``), kept with the materials."""
+        return self.materials.coarse_graining
 
     def set_velocity(self, rows, v, *, add: bool = False) -> None:
         """``velocity GROUP set vx vy vz``: components given as None are left as they are."""
@@ -311,6 +293,12 @@ class Simulation:
         if saved is not None and saved[0] == type(fix).__name__:
             fix.load_state(saved[1])
         return fix
+
+    def keep_fix_states(self, states: dict[str, tuple[str, dict]]) -> None:
+        """Fix state read from a restart, as {fix ID: (style class name, state)}: the script
+        declares its fixes again after ``read_restart``, and each one declared with the same
+        ID and style takes its state back in :meth:`add_fix`."""
+        self._restart_fix_state = dict(states)
 
     def unfix(self, fix_id: str) -> None:
         """``unfix ID``: remove a fix (its per-particle fields go with it)."""
@@ -383,39 +371,54 @@ class Simulation:
 
     # -- running --------------------------------------------------------------------------
     # -- the script language (LAMMPS Python module semantics) ----------------------------
-    def _script_runner(self):
+    # (imported where first used: importing the core does not load the script layer)
+    def command_runner(self):
+        """The translator of commands into calls on this simulation (``commands/``), made on
+        first use and shared by every script front end of it."""
+        if self._front_end is None:
+            from .commands import CommandRunner
+            self._front_end = CommandRunner(self)
+        return self._front_end
+
+    def script_runner(self):
         """The script front end these calls share with ``jkrdem run`` (one implementation:
         variables, ``$``-substitution, ``include``, ``if``, ``jump``/``label``, ``print``,
-        ``&`` continuation)."""
+        ``&`` continuation): the first one made on this simulation, else a new one."""
         if self._script is None:
             from .script.runner import ScriptRunner
-            ScriptRunner(self, thermo=False)        # registers itself as self._script
+            ScriptRunner(self, thermo=False)        # adopted by use_script_runner
         return self._script
+
+    def use_script_runner(self, runner) -> None:
+        """Each new script front end says so here: the first one also runs the lines of
+        :meth:`command` and :meth:`file`, so that they see its variables."""
+        if self._script is None:
+            self._script = runner
 
     def command(self, line: str) -> None:
         """Run one line of the script language, as the LAMMPS Python module's ``command``;
         a mistake raises :class:`jkrdem.InputError` (``command: message``)."""
-        self._script_runner().run_text(line, None)
+        self.script_runner().run_text(line, None)
 
     def commands_list(self, lines: Iterable[str]) -> None:
         """Run several lines in order (LAMMPS ``commands_list``); a line ending in ``&`` goes
         on in the next, as in a script."""
-        self._script_runner().run_text("\n".join(lines), "<commands_list>")
+        self.script_runner().run_text("\n".join(lines), "<commands_list>")
 
     def commands_string(self, text: str) -> None:
         """Run a block of lines, as if it were a script (LAMMPS ``commands_string``)."""
-        self._script_runner().run_text(text, "<commands_string>")
+        self.script_runner().run_text(text, "<commands_string>")
 
     def file(self, path: str) -> None:
         """Run an input script file (LAMMPS ``file``); relative names inside it are found
         from the working folder, then from the script's folder."""
-        self._script_runner().run_file(path)
+        self.script_runner().run_file(path)
 
     def extract_variable(self, name: str):
         """A variable's value now: float for equal-style (and index/loop/string values that
         are numbers), str for other string values, a numpy array by particle id for atom-style
         (LAMMPS ``extract_variable``)."""
-        store = self._script_runner().variables
+        store = self.script_runner().variables
         if name not in store.names():
             raise unknown("variable", name, store.names())
         if store.style(name) == "atom":
@@ -503,7 +506,7 @@ class Simulation:
                 out.end_run(self)
             if steps:
                 report.run_summary(self, steps, time.perf_counter() - start)
-            self._remember_resume_point()
+            self._resume = ResumePoint.now(self)
         finally:
             self._make_pending_kick()       # an interrupted run leaves a consistent state
             self._run_end = 0
@@ -539,37 +542,18 @@ class Simulation:
         self._hook_cache.clear()
         self._next_output = None
 
-    # -- resuming without recomputing -----------------------------------------------------
-    def fingerprint(self) -> str:
-        """Everything the forces depend on besides the particle arrays, as a canonical string:
-        if it and the arrays are unchanged since the last step, the forces still hold."""
-        import json
-        mat = {k: v.tolist() for k, v in sorted(self.materials._values.items())}
-        return json.dumps([
-            self.units.name, self.box.lo.tolist(), self.box.hi.tolist(), list(self.box.boundary),
-            self.ntypes, self.pair.model.describe() if self.pair else None, mat,
-            self.materials.soft_particles, [f.fingerprint() for f in self.fixes.values()],
-            self.neighbor.skin, self.dt, self.coarse_graining], default=_plain)
+    # -- resuming without recomputing (io/resume.py) ------------------------------------
+    def resume_fingerprint(self) -> str:
+        """What a restart stores so that the next run may go on from its forces: the
+        fingerprint they were computed with, '' when the particles changed since (a ``set`` or
+        ``create_atoms`` after the last run means the next run recomputes them)."""
+        point = self._resume
+        return point.fingerprint if point is not None and point.particles_unchanged(self) else ""
 
-    def _particle_snapshot(self) -> tuple:
-        s = self.state
-        return (s.layout_version, s.x.copy(), s.v.copy(), s.omega.copy(), s.radius.copy(),
-                s.mass.copy(), s.type.copy())
-
-    def _remember_resume_point(self) -> None:
-        self._resume = (self.fingerprint(), self._particle_snapshot())
-
-    def _can_resume(self) -> bool:
-        """True when nothing changed since the last step (or the restart file): then a new run
-        goes on from the stored forces and neighbour list, so ``run N; run N`` equals ``run 2N``
-        bit for bit (LAMMPS recomputes here, which changes the last digits)."""
-        if self._resume is None:
-            return False
-        fp, snap = self._resume
-        now = self._particle_snapshot()
-        if fp != self.fingerprint() or snap[0] != now[0]:
-            return False
-        return all(np.array_equal(a, b) for a, b in zip(snap[1:], now[1:]))
+    def resume_from(self, fingerprint: str) -> None:
+        """The forces and list just read from a restart were computed with ``fingerprint``
+        ('': they must be recomputed) for the particles as they are now."""
+        self._resume = ResumePoint.now(self, fingerprint) if fingerprint else None
 
 
     def _setup(self) -> None:
@@ -613,7 +597,9 @@ class Simulation:
             self._check_fits_box(s.radius)
             self._check_image_range()
         self._particles_changed()
-        if not self._can_resume():
+        # nothing changed since the last step (or the restart file): go on from its forces,
+        # so that ``run N; run N`` equals ``run 2N`` bit for bit
+        if self._resume is None or not self._resume.holds(self):
             self.neighbor.build(self.state, self.box, self.threads_now, drop_lost=True)
             self._warn_deep_overlaps()
             self._compute_forces(update=False)

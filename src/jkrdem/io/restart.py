@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.coarse_graining import ADHESION_POWERS, CoarseGraining
 from ..core.errors import InputError
 from . import restart_check
 
@@ -145,26 +146,18 @@ def _new_temp(path: Path) -> tuple[int, str]:
 def _fill(sim, h) -> None:
     from .. import __version__
     s = sim.state
-    # the forces stored go on only if the particles are still those they were computed for
-    # (a 'set' or 'create_atoms' after the last run means the next run recomputes them)
-    resume = ""
-    if sim._resume is not None:
-        fingerprint, snapshot = sim._resume
-        now = sim._particle_snapshot()
-        if snapshot[0] == now[0] and all(np.array_equal(a, b)
-                                         for a, b in zip(snapshot[1:], now[1:])):
-            resume = fingerprint
     a = h.attrs
     a["format"], a["format_version"], a["jkrdem_version"] = FORMAT, FORMAT_VERSION, __version__
     a["step"], a["time"], a["dt"] = sim.step, sim.time, sim.dt
     a["units"], a["ntypes"] = sim.units.name, sim.ntypes
     a["soft_particles"] = sim.materials.soft_particles
-    m = sim.materials
-    a["coarse_graining"] = json.dumps([sim.coarse_graining, m.coarse_graining,
-                                       m.adhesion_cg_power, m.cg_model_check])
+    cg = sim.coarse_graining
+    # ℓ twice: the layout of the files written when Simulation and Materials each held it
+    a["coarse_graining"] = json.dumps([cg.factor, cg.factor, cg.adhesion_power,
+                                       cg.model_check])
     a["pair_model"] = sim.pair.model.describe() if sim.pair is not None else ""
     a["groups"] = json.dumps(sim.groups)
-    a["resume_fingerprint"] = resume
+    a["resume_fingerprint"] = sim.resume_fingerprint()
     box = h.create_group("box")
     for name in ("lo", "hi", "initial_lo", "initial_hi"):
         box[name] = getattr(sim.box, name)
@@ -329,8 +322,7 @@ def _apply(sim, r) -> None:
     m = sim.materials
     m.soft_particles = r.soft_particles
     if r.coarse_graining is not None:     # the skin stored below is scaled already
-        (sim.coarse_graining, m.coarse_graining, m.adhesion_cg_power,
-         m.cg_model_check) = r.coarse_graining
+        m.coarse_graining = _coarse_graining(sim, *r.coarse_graining)
     m._values.update(r.materials)
     s = sim.state
     d = r.particles
@@ -359,9 +351,20 @@ def _apply(sim, r) -> None:
     nl._layout_built = s.layout_version if current else s.layout_version - 1
     sim.neighbor = nl
     sim.step, sim.time, sim.dt = r.step, r.time, r.dt
-    sim._restart_fix_state = r.fixes
-    sim._resume = (r.fingerprint, sim._particle_snapshot()) if r.fingerprint and current \
-        else None
+    sim.keep_fix_states(r.fixes)
+    sim.resume_from(r.fingerprint if current else "")
+
+
+def _coarse_graining(sim, radii: float, adhesion: float, power: int,
+                     check: str) -> CoarseGraining:
+    """The stored setting. Its two factors can differ in a file of an older version, which kept
+    ℓ for the radii and skin on Simulation and for adhesion on Materials (``set_units`` reset
+    only the second): the adhesion one wins, as the stored forces were computed with it."""
+    if radii != adhesion:
+        sim.warn(f"restart: coarse-graining factor {radii:g} for inserted radii differs from "
+                 f"{adhesion:g} for adhesion; both are {adhesion:g} from now on")
+    scaling = next(name for name, p in ADHESION_POWERS.items() if p == power)
+    return CoarseGraining(adhesion, check, scaling)
 
 
 def _write_fix_state(parent, fix_id: str, style: str, state: dict) -> None:
