@@ -21,7 +21,7 @@ def _lines_per_step(n_side: int) -> float:
     sim.dt = 1e-5
     sim.run(0)
     sim.neighbor.check = False      # rebuild every step, so the rebuild path is counted too
-    sim._advance()                  # first call may load kernels from the cache (Python code)
+    sim.advance()                  # first call may load kernels from the cache (Python code)
     count = 0
 
     def tracer(frame, event, arg):
@@ -33,7 +33,7 @@ def _lines_per_step(n_side: int) -> float:
     sys.settrace(tracer)
     try:
         for _ in range(5):
-            sim._advance()
+            sim.advance()
     finally:
         sys.settrace(None)
     return count / 5
@@ -75,7 +75,7 @@ def _lines_per_quiet_step(copies: int, tmp_path) -> float:
         sim.command(f"fix ts{k} all check/timestep/gran 1000 0.1 0.1")
         sim.command(f"dump d{k} all custom 1000 {tmp_path}/d{k}_*.txt id x y z")
     sim.command("run 1")       # set-up and the first insertion
-    sim._advance()
+    sim.advance()
     count = 0
 
     def tracer(frame, event, arg):
@@ -87,7 +87,7 @@ def _lines_per_quiet_step(copies: int, tmp_path) -> float:
     sys.settrace(tracer)
     try:
         for _ in range(5):
-            sim._advance()
+            sim.advance()
     finally:
         sys.settrace(None)
     assert sim.state.n > 0

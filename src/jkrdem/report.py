@@ -47,7 +47,7 @@ def run_with_progress(sim, steps: int) -> None:
         done = 0
         last = start
         while done < steps:
-            sim._advance()
+            sim.advance()
             done += 1
             now = time.perf_counter()
             if now - last > 0.2 or done == steps:
@@ -113,7 +113,7 @@ def run_in_script_bar(sim, steps: int, script: ScriptProgress) -> None:
     start = last = time.perf_counter()
     done = 0
     while done < steps:
-        sim._advance()
+        sim.advance()
         done += 1
         now = time.perf_counter()
         if now - last > 0.2 or done == steps:
@@ -138,7 +138,7 @@ def run_with_progress_lines(sim, steps: int, script: ScriptProgress | None = Non
     for tenth in range(1, 11):
         target = steps * tenth // 10
         for _ in range(target - done):
-            sim._advance()
+            sim.advance()
         done = target
         if done == 0:           # a run shorter than ten steps: its first tenths are empty
             continue
@@ -206,8 +206,7 @@ def report_setup(sim) -> None:
     grids = sim.neighbor.grids
     if grids is not None:
         text = f"neighbour list: skin {sim.neighbor.skin:g}, {grids.describe()}"
-        if grids.count > 1 and text != getattr(sim, "_neighbor_said", None):
-            sim._neighbor_said = text
+        if grids.count > 1 and sim.summary_changed(text, "neighbour"):
             sim.log(text)
 
 

@@ -70,7 +70,7 @@ class Simulation:
         self.time = 0.0
         self.messages: list[str] = []
         self._warned: set[str] = set()
-        self._summary_key = None     # what the last start-up summary described
+        self._said: dict[str, object] = {}   # summary_changed: what was logged, per topic
         self._front_end = None       # the command translator, made by command_runner()
         # None: all cores numba sees, but one thread below _SERIAL_BELOW particles
         self.threads: int | None = None
@@ -114,12 +114,13 @@ class Simulation:
         self._warned.add(text)
         self.log(f"WARNING: {text}")
 
-    def summary_changed(self, key) -> bool:
-        """Whether the start-up summary of the models described by ``key`` is new (then it is
-        remembered): a run whose models did not change does not log them again."""
-        if key == self._summary_key:
+    def summary_changed(self, key, topic: str = "models") -> bool:
+        """Whether the start-up summary ``topic`` (the models, the neighbour grids) described
+        by ``key`` is new (then it is remembered): a run where it did not change does not log
+        it again."""
+        if self._said.get(topic) == key:
             return False
-        self._summary_key = key
+        self._said[topic] = key
         return True
 
     # -- building -------------------------------------------------------------------------
@@ -494,7 +495,7 @@ class Simulation:
                     report.run_with_progress_lines(self, steps, script)   # a batch job's log
                 else:
                     for _ in range(steps):
-                        self._advance()
+                        self.advance()
                 if script is not None:
                     script.finish_run(steps, time.perf_counter() - start)
                 self.bad_hint = None
@@ -680,7 +681,8 @@ class Simulation:
         entry[3] = None           # ask the scheduled fixes again after they acted
         return everything
 
-    def _advance(self) -> None:
+    def advance(self) -> None:
+        """One time step of a run that ``run`` (or a progress driver) has set up."""
         if self._advisor is not None and self.step % 64 == 0:
             advice = self._advisor.poll()
             if advice is not None and advice != self.threads_now:

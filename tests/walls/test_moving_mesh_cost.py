@@ -58,7 +58,7 @@ def _lines_per_step(n_around, n_along, n_radial, rebuild_every_step):
     sim.run(0)
     sim.neighbor.check = not rebuild_every_step
     for _ in range(2):              # first calls may load kernels from the cache (Python code)
-        sim._advance()
+        sim.advance()
     wall = sim.fixes["w"]
     builds = (sim.neighbor.builds, wall._built_for)
     count = 0
@@ -72,7 +72,7 @@ def _lines_per_step(n_around, n_along, n_radial, rebuild_every_step):
     sys.settrace(tracer)
     try:
         for _ in range(5):
-            sim._advance()
+            sim.advance()
     finally:
         sys.settrace(None)
     rebuilt = (sim.neighbor.builds, wall._built_for) != builds
@@ -86,7 +86,7 @@ def _lines_per_step(n_around, n_along, n_radial, rebuild_every_step):
         for _ in range(5):
             tracemalloc.reset_peak()
             base = tracemalloc.get_traced_memory()[0]
-            sim._advance()
+            sim.advance()
             peak = max(peak, tracemalloc.get_traced_memory()[1] - base)
     finally:
         tracemalloc.stop()
