@@ -1,6 +1,6 @@
 """What a run tells its user: the start-up summary per type pair, time-step checks against the
-Rayleigh and Hertz contact times (spec §9), the progress bar, the end-of-run summary, and the
-likely cause of a blow-up. Functions of a :class:`~jkrdem.Simulation`, kept out of its class
+Rayleigh and Hertz contact times (docs/spec.md §9), the progress bar, the end-of-run summary, and
+the likely cause of a blow-up. Functions of a :class:`~jkrdem.Simulation`, kept out of its class
 so the step loop stays readable."""
 from __future__ import annotations
 

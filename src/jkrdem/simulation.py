@@ -251,7 +251,7 @@ class Simulation:
     def set_coarse_graining(self, l: float, model_check: str = "error",
                             adhesion_scaling: str = "linear") -> None:
         """``coarsegraining ℓ [model_check error|warn|off] [adhesion_scaling linear|quadratic]``
-        (contact-models.md §8): :attr:`coarse_graining` becomes that setting (the insertion
+        (docs/spec.md §8): :attr:`coarse_graining` becomes that setting (the insertion
         commands multiply the radii they insert by ℓ), the neighbour skin is scaled by ℓ
         (relative to the previous ℓ, so calling it again does not compound), and every
         coefficient table multiplies the JKR work of adhesion by ℓ (``adhesion_scaling
@@ -766,7 +766,7 @@ class Simulation:
 
     # -- reading results ------------------------------------------------------------------
     def rayleigh_time(self) -> float:
-        """Rayleigh time of the smallest particle (spec §9)."""
+        """Rayleigh time of the smallest particle (docs/spec.md §9)."""
         from .contact.summary import smallest_rayleigh_time
         return smallest_rayleigh_time(self.state, self.materials, self.ntypes)
 

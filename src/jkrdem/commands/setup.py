@@ -22,7 +22,7 @@ def cmd_units(runner, args):
 
 def cmd_coarsegraining(runner, args):
     """``coarsegraining l [model_check error|warn|off] [adhesion_scaling linear|quadratic]``
-    (contact-models.md §8), anywhere before the run (LIGGGHTS puts it before create_box)."""
+    (docs/spec.md §8), anywhere before the run (LIGGGHTS puts it before create_box)."""
     usage = "coarsegraining l [model_check error|warn|off] [adhesion_scaling linear|quadratic]"
     expect(args, (1, 5), usage)
     factor = number(args[0], "the coarse-graining factor l (a number > 0)")
@@ -319,7 +319,8 @@ def cmd_neighbor(runner, args):
                     "as 'bin' does (same pairs, O(N))")
     cg = runner.sim.coarse_graining.factor
     if cg != 1.0 and skin >= 0:
-        # coarse-graining scales the skin (spec §8), whether it came before or after this line
+        # coarse-graining scales the skin (docs/spec.md §8), whether it came before or after this
+        # line
         runner.sim.log(f"neighbor: skin {skin:g} x coarsegraining {cg:g} = {skin * cg:g}")
     runner.sim.set_neighbor(skin * cg, style)
 

@@ -1,4 +1,4 @@
-"""Per-type-pair coefficient table handed to every contact kernel (spec §0).
+"""Per-type-pair coefficient table handed to every contact kernel (docs/spec.md §0).
 
 The kernels receive one float64 array ``coef[type_i - 1, type_j - 1, column]``; the columns
 below are compile-time constants shared by all sub-models. Mixing (E*, G*) and the damping
@@ -22,12 +22,12 @@ THORNTON = 8        # 1.0 with frictionLimit thornton
 BREAK_RATIO = 9     # contact breaks at δ = −BREAK_RATIO·δ_c (jkr/general): 1 or 0.48075
 V_CHAR = 10         # characteristicVelocity (hooke)
 HOOKE_DAMP = 11     # 1/(1 + (π/ln e)²), 0 for e = 1 (hooke)
-MU_R = 12           # coefficientRollingFriction μ_r (rolling_friction cdt|epsd2, spec §6)
-COH_K = 13          # cohesion sjkr|sjkr2: cohesionEnergyDensity k [energy/length³] (spec §7)
+MU_R = 12           # coefficientRollingFriction μ_r (rolling_friction cdt|epsd2, docs/spec.md §6)
+COH_K = 13          # cohesion sjkr|sjkr2: cohesionEnergyDensity k, energy/length³ (docs/spec.md §7)
 TANG_REDUCE = 14    # 1.0 with tangential_reduce on: friction sees the sjkr force too
 DISABLE_N = 15      # 1.0 with disableNormalWhenBonded on
 DISABLE_T = 16      # 1.0 with disableTangentialWhenBonded on
-# cohesion bond (spec §7); the bond kernels read these only when the model has a bond
+# cohesion bond (docs/spec.md §7); the bond kernels read these only when the model has a bond
 B_LAMBDA = 17       # radiusMultiplierBond λ: r_b = λ·min(r_i, r_j); 0 = this type pair never bonds
 B_KN = 18           # normalBondStiffnessPerUnitArea
 B_KT = 19           # tangentialBondStiffnessPerUnitArea
@@ -62,7 +62,7 @@ def damping_beta(e: np.ndarray) -> np.ndarray:
 
 
 def mix_moduli(E: np.ndarray, nu: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(E*, G*) for every type pair from per-type E and ν (spec §0)."""
+    """(E*, G*) for every type pair from per-type E and ν (docs/spec.md §0)."""
     e_term = (1.0 - nu ** 2) / E
     g_term = 2.0 * (2.0 - nu) * (1.0 + nu) / E
     return 1.0 / (e_term[:, None] + e_term[None, :]), 1.0 / (g_term[:, None] + g_term[None, :])

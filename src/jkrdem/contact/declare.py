@@ -87,7 +87,7 @@ class SubModel:
     ``neck``: a normal model that holds contacts while the surfaces are apart (its ``touching``
     keeps δ < 0 within ``reach``), so run statistics count those contacts;
     ``resolution(c, R, dt, v_max)``: a warning ("" for none) when the time step cannot resolve
-    the model at the largest speed (checked with the Hertz contact time, spec §9)."""
+    the model at the largest speed (checked with the Hertz contact time, docs/spec.md §9)."""
     slot: str
     name: str
     module: str
@@ -108,7 +108,7 @@ class SubModel:
     # settings (the bond's), beside the always-required ones above
     requires: Callable | None = None
     resolution: Callable | None = None
-    coarse_graining: bool = True      # has a known coarse-graining scaling (spec §8)
+    coarse_graining: bool = True      # has a known coarse-graining scaling (docs/spec.md §8)
     # (slot, names, why): model choices of another slot this model cannot be combined with
     refuses: tuple[tuple[str, tuple[str, ...], str], ...] = ()
     history_columns: dict = field(default_factory=dict, compare=False)

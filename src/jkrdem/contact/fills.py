@@ -16,7 +16,7 @@ _ON_OFF = ("off", "on")
 
 
 def bond_properties(model) -> list[str]:
-    """Material properties ``cohesion bond`` needs with these settings (spec §7)."""
+    """Material properties ``cohesion bond`` needs with these settings (docs/spec.md §7)."""
     names = ["radiusMultiplierBond", "normalBondStiffnessPerUnitArea",
              "tangentialBondStiffnessPerUnitArea", "createDistanceBond"]
     if not model.create_bond_always:
@@ -36,7 +36,7 @@ def bond_needed_by(model) -> str:
 
 
 def elastic(model, materials, ntypes: int, coef: np.ndarray) -> None:
-    """What every normal model shares: E*, G*, β and the on/off settings (spec §0)."""
+    """What every normal model shares: E*, G*, β and the on/off settings (docs/spec.md §0)."""
     who_n = f"normal model {model.normal}"
     E = materials.per_type("youngsModulus", ntypes, needed_by=who_n)
     nu = materials.per_type("poissonsRatio", ntypes, needed_by=who_n)
@@ -63,7 +63,7 @@ def hooke(model, materials, ntypes: int, coef: np.ndarray) -> None:
 
 def adhesion(model, materials, ntypes: int) -> np.ndarray:
     """Work of adhesion w per type pair: 2·cohesionEnergyDensity (the surface energy γ of one
-    surface, spec §3) or workOfAdhesion directly; both at once is ambiguous and refused."""
+    surface, docs/spec.md §3) or workOfAdhesion directly; both at once is ambiguous and refused."""
     has_gamma = materials.has("cohesionEnergyDensity")
     has_w = materials.has("workOfAdhesion")
     who = f"normal model {model.normal}"
@@ -81,7 +81,7 @@ def adhesion(model, materials, ntypes: int) -> np.ndarray:
 
 
 def jkr(model, materials, ntypes: int, coef: np.ndarray) -> None:
-    """w and C = sqrt(2πw/E*), w scaled by ℓ (or ℓ²) under coarse-graining (spec §8)."""
+    """w and C = sqrt(2πw/E*), w scaled by ℓ (or ℓ²) under coarse-graining (docs/spec.md §8)."""
     elastic(model, materials, ntypes, coef)
     w = adhesion(model, materials, ntypes) * materials.coarse_graining.adhesion_factor
     coef[..., C.W] = w
@@ -105,10 +105,10 @@ def sjkr(model, materials, ntypes: int, coef: np.ndarray) -> None:
 
 
 def bond(model, materials, ntypes: int, coef: np.ndarray) -> None:
-    """The ``cohesion bond`` columns (spec §7). The break distance ``B_DMAX``: maxDistanceBond
-    (required with stressBreak off). With stressBreak on it is optional; without it the bond
-    still breaks beyond createDistanceBond + maxSigmaBond/normalBondStiffnessPerUnitArea, the
-    longest stretch the tensile-stress criterion allows, so a bond that carries no tension
+    """The ``cohesion bond`` columns (docs/spec.md §7). The break distance ``B_DMAX``:
+    maxDistanceBond (required with stressBreak off). With stressBreak on it is optional; without it
+    the bond still breaks beyond createDistanceBond + maxSigmaBond/normalBondStiffnessPerUnitArea,
+    the longest stretch the tensile-stress criterion allows, so a bond that carries no tension
     (tensionStress off) cannot outgrow the neighbour list."""
     who = bond_needed_by(model)
 

@@ -4,8 +4,8 @@ particle and wall). Vector columns change sign when the pair is stored the other
 
 Two blocks. The *contact* block (columns ``[0, CONTACT_END)``) belongs to the normal, tangential
 and rolling models and is cleared when the contact ends. The *bond* block (``[CONTACT_END,
-HIST_LEN)``, spec §7) belongs to ``cohesion bond`` and lives as long as the bond, whether or
-not the spheres touch; only pair contacts use it (walls hold no bonds).
+HIST_LEN)``, docs/spec.md §7) belongs to ``cohesion bond`` and lives as long as the bond,
+whether or not the spheres touch; only pair contacts use it (walls hold no bonds).
 
 A row only needs the columns its model combination touches (``row_length``, from the
 sub-models' declared history columns): the neighbour list of a plain hertz/jkr model keeps 5
@@ -21,9 +21,9 @@ ACTIVE = 3                # 1.0 while in contact (for jkr/general: the "in JKR c
 RADIUS = 4                # contact radius a at the last step (warm start for the JKR solve)
 MR0, MR1, MR2 = 5, 6, 7   # rolling_friction epsd2: spring torque on i (flips on swap)
 SUPPRESS = 8              # 1.0: a bond broke while the spheres touched; disableNormalWhenBonded
-                          # keeps the normal force off until this contact ends (spec §7)
+                          # keeps the normal force off until this contact ends (docs/spec.md §7)
 CONTACT_END = 9
-# -- bond block (cohesion bond, spec §7) ------------------------------------------------------
+# -- bond block (cohesion bond, docs/spec.md §7) ---------------------------------------------
 BOND = 9                  # 1.0 while the pair holds an intact bond
 BOND_L0 = 10              # centre distance when the bond was created
 BFT0, BFT1, BFT2 = 11, 12, 13   # shear force on i, built up incrementally (flips on swap)

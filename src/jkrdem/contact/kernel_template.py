@@ -86,12 +86,12 @@ def _contact_core(dx0, dx1, dx2, rsq, radsum, ri, rj, R, m, vi0, vi1, vi2, vj0, 
     """Force and torques of one contact with effective radius R and mass m given (walls pass
     R* = r_i, m* = m_i, r_j = 0); updates the history row ``h`` in place when ``update``.
 
-    Normal model, then the sjkr cohesion (spec §7), the tangential model (spec §5) and rolling
-    friction (spec §6, relative spin ω_i − ω_j with its normal part removed; walls pass ω_j = 0).
-    With a bond model, ``disableNormalWhenBonded`` / ``disableTangentialWhenBonded`` drop the
-    normal / tangential force while the pair holds an intact bond (and the normal force until
-    a contact that a bond left when it broke has ended); as in LIGGGHTS-INL the dropped normal
-    force is still the one friction and rolling see.
+    Normal model, then the sjkr cohesion (docs/spec.md §7), the tangential model (docs/spec.md §5)
+    and rolling friction (docs/spec.md §6, relative spin ω_i − ω_j with its normal part removed;
+    walls pass ω_j = 0). With a bond model, ``disableNormalWhenBonded`` /
+    ``disableTangentialWhenBonded`` drop the normal / tangential force while the pair holds an
+    intact bond (and the normal force until a contact that a bond left when it broke has ended); as
+    in LIGGGHTS-INL the dropped normal force is still the one friction and rolling see.
 
     Returns a ``result.Contact`` (acting, F_i (3), τ_i (3), τ_j (3)); the partner gets
     F_j = −F_i.

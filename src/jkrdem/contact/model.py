@@ -83,8 +83,8 @@ def _owner_text(owner: tuple[str, tuple[str, ...]]) -> str:
 class ContactModel:
     """A validated contact-model choice. ``friction_limit=None`` means the normal model's default
     (``thornton`` for jkr/general, ``hertz`` otherwise). ``rolling`` is the rolling_friction model
-    (spec §6), ``cohesion`` the cohesion model (spec §7); the bond fields are the settings of
-    ``cohesion bond`` (LIGGGHTS-INL defaults)."""
+    (docs/spec.md §6), ``cohesion`` the cohesion model (docs/spec.md §7); the bond fields are the
+    settings of ``cohesion bond`` (LIGGGHTS-INL defaults)."""
 
     normal: str
     tangential: str = "history"

@@ -1,5 +1,5 @@
-"""The start-up summary (spec §3, §9): what the user's numbers mean for each type pair, and the
-Rayleigh and Hertz times the time step is measured against. Functions of the state and the
+"""The start-up summary (docs/spec.md §3, §9): what the user's numbers mean for each type pair, and
+the Rayleigh and Hertz times the time step is measured against. Functions of the state and the
 tables, not of a simulation, so that the run's own checks (``integrate/monitors.py``) and the
 report share them."""
 from __future__ import annotations
@@ -19,7 +19,7 @@ def rayleigh_time(radius: float, density: float, E: float, nu: float) -> float:
 
 
 def smallest_rayleigh_time(state, materials, ntypes: int) -> float:
-    """Rayleigh time of the smallest particle (spec §9), the shortest of all."""
+    """Rayleigh time of the smallest particle (docs/spec.md §9), the shortest of all."""
     i = int(np.argmin(state.radius))
     t = int(state.type[i]) - 1
     E = materials.per_type("youngsModulus", ntypes)[t]

@@ -1,7 +1,7 @@
 """Turn a validated :class:`ContactModel` and the material properties into the coefficient
 table the kernels read, checking once, up front, that every property the model needs exists.
 
-Coarse-graining (spec §8) enters here, through ``Materials.coarse_graining`` (a
+Coarse-graining (docs/spec.md §8) enters here, through ``Materials.coarse_graining`` (a
 :class:`~jkrdem.core.coarse_graining.CoarseGraining`), so pairs and walls get the same scaled
 table: the JKR work of adhesion is multiplied by ℓ (or ℓ² with ``adhesion_scaling quadratic``);
 models with no known scaling follow ``model_check``."""
@@ -37,8 +37,8 @@ def build_table(model: ContactModel, materials: Materials, ntypes: int) -> np.nd
 
 
 def coarse_graining_issues(model: ContactModel) -> list[str]:
-    """The parts of ``model`` with no known coarse-graining scaling (spec §8: rolling friction
-    and bonds; sjkr too, whose k·A grows as ℓ² like LIGGGHTS, which refuses it as well)."""
+    """The parts of ``model`` with no known coarse-graining scaling (docs/spec.md §8: rolling
+    friction and bonds; sjkr too, whose k·A grows as ℓ² like LIGGGHTS, which refuses it as well)."""
     return [f"{d.slot} {d.name}" for d in registry.chosen(model) if not d.coarse_graining]
 
 

@@ -1,4 +1,4 @@
-"""The ``coarsegraining ℓ`` setting (contact-models.md §8) as one validated value.
+"""The ``coarsegraining ℓ`` setting (docs/spec.md §8) as one validated value.
 
 It is held by :class:`~jkrdem.core.materials.Materials` because the coefficient-table fills, which
 see only the materials, scale the JKR work of adhesion by it; the insertion commands, the

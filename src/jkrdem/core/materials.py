@@ -157,7 +157,7 @@ class Materials:
     on Young's modulus into a warning. It may be switched after the modulus is set, which is why
     :meth:`validate` re-checks that limit.
 
-    ``coarse_graining`` (ℓ, spec §8) is set by ``Simulation.set_coarse_graining`` and lives
+    ``coarse_graining`` (ℓ, docs/spec.md §8) is set by ``Simulation.set_coarse_graining`` and lives
     here because the contact coefficient tables are built from the materials (pairs and walls
     alike): the JKR work of adhesion becomes w·ℓ^power.
     """

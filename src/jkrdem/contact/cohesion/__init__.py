@@ -1,5 +1,5 @@
-"""Cohesion models (``cohesion off|sjkr|sjkr2|bond``, spec §7). Every module answers the same
-questions, as pure scalar ``@njit`` functions with identical signatures, so the composer can
+"""Cohesion models (``cohesion off|sjkr|sjkr2|bond``, docs/spec.md §7). Every module answers the
+same questions, as pure scalar ``@njit`` functions with identical signatures, so the composer can
 plug any of them in (``_nobond.py`` holds stubs for the hooks a model does not use):
 
 ``force(δ, r, r_i, r_j, R, c, h, update)``  cohesive normal force of a touching contact

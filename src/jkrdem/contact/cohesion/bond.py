@@ -1,5 +1,5 @@
 """``cohesion bond`` — Potyondy & Cundall (2004) parallel bond, as LIGGGHTS-INL's
-cohesion_model_bond computes it (spec §7). Pair contacts only (walls hold no bonds).
+cohesion_model_bond computes it (docs/spec.md §7). Pair contacts only (walls hold no bonds).
 
 Creation: with zero load, between centres closer than d_c = ``createDistanceBond``, in the step
 numbered ``tsCreateBond`` (``create`` is true then; with ``createBondAlways on`` in every
@@ -238,5 +238,6 @@ DECLARATION = SubModel(
             for n in fills.BOND_DAMPING_PROPERTIES),
     history=("BOND_COL", "BOND_L0", "BFT0", "BFT1", "BFT2", "BTN0", "BTN1", "BTN2", "BTT0", "BTT1",
              "BTT2"),
-    writes=("SUPPRESS",), requires=_requires, reach=_reach, walls=False, fill=fills.bond, summary=_summary,
+    writes=("SUPPRESS",), requires=_requires, reach=_reach, walls=False, fill=fills.bond,
+    summary=_summary,
     coarse_graining=False)

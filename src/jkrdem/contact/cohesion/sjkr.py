@@ -1,4 +1,4 @@
-"""``cohesion sjkr`` — simplified JKR cohesion of LIGGGHTS-PUBLIC (spec §7):
+"""``cohesion sjkr`` — simplified JKR cohesion of LIGGGHTS-PUBLIC (docs/spec.md §7):
 
     F = k·A along n, attractive, while the spheres overlap (nothing once apart)
 

@@ -1,10 +1,10 @@
-"""``cohesion sjkr2`` — the modified simplified JKR cohesion of LIGGGHTS-PUBLIC (spec §7):
+"""``cohesion sjkr2`` — the modified simplified JKR cohesion of LIGGGHTS-PUBLIC (docs/spec.md §7):
 
     F = k·A along n, attractive, while the spheres overlap,   A = 2π·δ·(2R*)
 
 k = ``cohesionEnergyDensity`` [energy/length³]. Against a wall (r_j = 0 from the kernels) the
-spec is silent; we take LIGGGHTS-PUBLIC's A = 2π·r_i·δ (its cohesion_model_sjkr2 wall branch),
-not 2πδ·2R* with R* = r_i, so a script ported from LIGGGHTS gets the same wall adhesion.
+docs/spec.md is silent; we take LIGGGHTS-PUBLIC's A = 2π·r_i·δ (its cohesion_model_sjkr2 wall
+branch), not 2πδ·2R* with R* = r_i, so a script ported from LIGGGHTS gets the same wall adhesion.
 ``tangential_reduce on``: friction sees F_n,c + F.
 """
 import math

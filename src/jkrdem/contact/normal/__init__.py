@@ -8,7 +8,8 @@
                                 handed to the Coulomb limit of friction (and rolling)
 ``tangential_coefficients(δ, a, R, m, c)``  (k_t, γ_t) for the tangential model
 ``spring_force(δ, a, R, m, c)``  the elastic spring force k_n δ (no dashpot, no adhesion: for
-                                ``jkr*`` the Hertz force), which rolling friction cdt uses (spec §6)
+                                ``jkr*`` the Hertz force), which rolling friction cdt uses
+                                (docs/spec.md §6)
 
 R is R*, m is m*, c the coefficient row of the type pair (``contact/coefficients.py``).
 A normal model's beyond-contact state is its contact flag: ``touching`` may hold a contact at
@@ -37,7 +38,7 @@ ADHESION_ONE_OF = tuple(p.name for p in ADHESION)   # exactly one of them must b
 COMMON_KEYWORDS = (
     Keyword("tangential_damping", ON_OFF, "on", "tangential_damping"),
     Keyword("disableNormalWhenBonded", ON_OFF, "off", "disable_normal_when_bonded"),
-    # a tangential-model keyword (contact-models.md section 5) that every normal model takes
+    # a tangential-model keyword (docs/spec.md §5) that every normal model takes
     Keyword("disableTangentialWhenBonded", ON_OFF, "off", "disable_tangential_when_bonded"),
 )
 LIMIT_FORCE = Keyword("limitForce", ON_OFF, "off", "limit_force")

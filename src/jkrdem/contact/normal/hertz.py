@@ -1,4 +1,4 @@
-"""Normal model ``hertz`` (spec §1), LIGGGHTS lineage.
+"""Normal model ``hertz`` (docs/spec.md §1), LIGGGHTS lineage.
 
     S_n = 2E*·sqrt(R*δ),  k_n = (4/3)E*·sqrt(R*δ),  S_t = 8G*·sqrt(R*δ),  k_t = S_t
     γ_n = −2·sqrt(5/6)·β·sqrt(S_n m*),  γ_t = −2·sqrt(5/6)·β·sqrt(S_t m*)  (0 with tangential_damping off)

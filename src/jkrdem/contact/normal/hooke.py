@@ -1,4 +1,4 @@
-"""Normal model ``hooke`` (spec §2): a linear spring whose stiffness is set by a
+"""Normal model ``hooke`` (docs/spec.md §2): a linear spring whose stiffness is set by a
 characteristic impact velocity V_c (``characteristicVelocity``).
 
     k_n = (16/15)·sqrt(R*)·E*·(15 m* V_c² / (16 sqrt(R*) E*))^(1/5)

@@ -1,4 +1,4 @@
-"""Normal model ``jkr`` — the seed's simplified JKR (spec §3).
+"""Normal model ``jkr`` — the seed's simplified JKR (docs/spec.md §3).
 
 JKR theory (Johnson, Kendall & Roberts 1971), work of adhesion w = 2γ (γ = cohesionEnergyDensity):
 
@@ -15,7 +15,8 @@ Forces (only for δ > 0, the model "neglects non-contact forces"):
     F_n,c = k_n δ − γ_n v_n           the "original Hertz contact force" given to friction
             (``frictionLimit thornton``: |F_JKR + 2F_c| with F_c = 1.5π w R*)
     k_t = 8G*·sqrt(R*δ), γ_t as hertz.
-    Rolling friction (cdt) sees the elastic Hertz force k_n δ = (4/3)E*·sqrt(R*δ)·δ (spec §6).
+    Rolling friction (cdt) sees the elastic Hertz force k_n δ = (4/3)E*·sqrt(R*δ)·δ (docs/spec.md
+    §6).
 At δ → 0⁺ the force is −(4/3)π w R* = −(8/9)F_c. With e = 1 the force is a function of δ alone,
 so impacts are conservative.
 """

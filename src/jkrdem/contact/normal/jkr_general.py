@@ -1,4 +1,4 @@
-"""Normal model ``jkr/general`` — full JKR with the adhesive neck, hysteretic (spec §4).
+"""Normal model ``jkr/general`` — full JKR with the adhesive neck, hysteretic (docs/spec.md §4).
 
 Same F_JKR(a), a(δ), w and settings as ``jkr`` (see ``jkr.py``), plus the per-contact flag
 "in JKR contact" kept in the contact history:

@@ -1,6 +1,6 @@
-"""Rolling-friction models (``rolling_friction off|cdt|epsd2``, spec §6). Every module answers the
-same question, as a pure scalar ``@njit`` function with one signature, so the composer can plug
-any of them into ``_contact_core``:
+"""Rolling-friction models (``rolling_friction off|cdt|epsd2``, docs/spec.md §6). Every module
+answers the same question, as a pure scalar ``@njit`` function with one signature, so the composer
+can plug any of them into ``_contact_core``:
 
 ``torque(m0, m1, m2, wr0, wr1, wr2, n0, n1, n2, f_spring, fn_c, kt, R, c, dt, update)``
     → (τ_r on i (3), spring torque to store (3))

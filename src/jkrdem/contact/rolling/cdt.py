@@ -1,4 +1,4 @@
-"""``rolling_friction cdt`` — constant directional torque (spec §6):
+"""``rolling_friction cdt`` — constant directional torque (docs/spec.md §6):
 
     τ_r = −μ_r · k_n δ · R* · ω_r/|ω_r|   on i (opposite on j)
 
@@ -6,9 +6,9 @@ with ω_r = ω_i − ω_j less its component along n (the core removes it: spinn
 normal is not rolling), k_n δ the normal model's *elastic* force (the Hertz force for jkr, so
 adhesion never adds rolling resistance) and μ_r = ``coefficientRollingFriction``. No history.
 
-The spec removes the normal part of ω before normalising, so the torque has the full magnitude
-μ_r k_n δ R* whatever the twist (LIGGGHTS-PUBLIC 3.8 normalises first and projects after, which
-shortens it when the pair also twists; both agree for pure rolling).
+docs/spec.md §6 removes the normal part of ω before normalising, so the torque has the full
+magnitude μ_r k_n δ R* whatever the twist (LIGGGHTS-PUBLIC 3.8 normalises first and projects after,
+which shortens it when the pair also twists; both agree for pure rolling).
 """
 import math
 

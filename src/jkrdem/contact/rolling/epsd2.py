@@ -1,11 +1,11 @@
-"""``rolling_friction epsd2`` — elastic-plastic spring torque without dashpot (spec §6):
+"""``rolling_friction epsd2`` — elastic-plastic spring torque without dashpot (docs/spec.md §6):
 
     M ← M − k_r ω_r Δt,   k_r = k_t R*²,   |M| ≤ μ_r R* |F_n,c|   (M on i, −M on j)
 
 ω_r = ω_i − ω_j less its normal component; k_t is the tangential model's stiffness, F_n,c the
 force the normal model hands to friction (the Hertz force for jkr, damping included), μ_r =
 ``coefficientRollingFriction``. M is kept per contact (history MR0..MR2). Like the tangential
-spring ξ (spec §5), the stored M is first projected onto the current tangent plane (the pair
+spring ξ (docs/spec.md §5), the stored M is first projected onto the current tangent plane (the pair
 rotated; a twist is not resisted), its length not restored. When the cap is hit the spring is
 reset to the capped torque (it "slides"). Set-up evaluations (``update`` false) do not advance M.
 """

@@ -1,4 +1,4 @@
-"""Tangential model ``history`` (spec §5), exactly the LIGGGHTS-PUBLIC 3.8 rules.
+"""Tangential model ``history`` (docs/spec.md §5), exactly the LIGGGHTS-PUBLIC 3.8 rules.
 
 1. ξ += v_t Δt, then ξ is projected onto the current tangent plane (normal part removed,
    length not restored).

@@ -1,4 +1,4 @@
-"""Tangential model ``no_history`` (spec §5): viscous friction capped by Coulomb,
+"""Tangential model ``no_history`` (docs/spec.md §5): viscous friction capped by Coulomb,
 
     F_t = −min(μ|F_n,c|, γ_t|v_t|)·v_t/|v_t|
 
