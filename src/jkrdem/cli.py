@@ -268,6 +268,9 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    from .tools import TOOLS
+    if argv and argv[0] in TOOLS:
+        return _tool(argv[0], argv[1:])
     try:
         opts = parse_args(argv)
     except UsageError as exc:
@@ -305,6 +308,23 @@ def _main(argv: list[str] | None) -> int:
             print(f"jkrdem: internal error: {text} (run with --debug for the traceback)",
                   file=sys.stderr)
         return 1
+
+
+def _tool(name: str, argv: list[str]) -> int:
+    """``jkrdem validate|sweep|calibrate ...``: the tool's own parser; its errors are one line
+    on stderr (status 2) as the script commands' are."""
+    from .core.errors import JkrdemError
+    from .tools import main as tool_main
+    try:
+        return tool_main(name, argv)
+    except JkrdemError as err:
+        if "--debug" in argv:
+            traceback.print_exc()
+        print(_one_line(err), file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"jkrdem {name}: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":
