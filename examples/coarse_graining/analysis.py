@@ -1,6 +1,6 @@
 """Measurements of the coarse-graining study (used by run.py and tests/test_coarse_graining_study.py).
 
-- ``read_dump``: a LAMMPS text dump (``write_dump all custom F id type radius x y z``) as columns.
+- ``read_dump`` (jkrdem.io.dump_read): a text dump (``write_dump all custom F id type radius x y z``) as columns.
 - ``packing_profile`` / ``bulk_packing``: the solid fraction of horizontal slabs, with the exact
   part of each sphere inside the slab (spherical segments), so no binning noise from centres.
   The bulk slab reaches from ``MARGIN`` particle diameters above the floor to ``MARGIN`` diameters
@@ -16,20 +16,14 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
+
+from jkrdem.io.dump_read import read_dump
 
 MARGIN = 3.0                 # bulk slab: diameters away from the floor and the free surface
 LOW, HIGH = 0.2, 0.8         # fitted part of a heap flank, as fractions of the heap height
 
-
-def read_dump(path) -> dict[str, np.ndarray]:
-    lines = Path(path).read_text().splitlines()
-    head = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    cols = lines[head].split()[2:]
-    data = np.loadtxt(lines[head + 1:], ndmin=2)
-    return {c: data[:, k] for k, c in enumerate(cols)}
 
 
 def _in_slab(z: np.ndarray, r: np.ndarray, a: float, b: float) -> np.ndarray:

@@ -34,19 +34,13 @@ from pathlib import Path
 
 import numpy as np
 
+from jkrdem.io.dump_read import read_dump
+
 HERE = Path(__file__).resolve().parent
 LIQUID = ["0", "0.0001", "0.001", "0.005", "0.02"]
 SECTORS = 8
 LOW, HIGH = 0.2, 0.8           # fitted part of the flank, as fractions of the heap height
 
-
-def read_dump(path) -> dict[str, np.ndarray]:
-    """Columns of a one-snapshot LAMMPS text dump (write_dump ... custom)."""
-    lines = Path(path).read_text().splitlines()
-    head = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    cols = lines[head].split()[2:]
-    data = np.loadtxt(lines[head + 1:], ndmin=2)
-    return {c: data[:, k] for k, c in enumerate(cols)}
 
 
 def profile(rho: np.ndarray, top: np.ndarray, width: float) -> np.ndarray:

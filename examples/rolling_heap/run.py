@@ -23,17 +23,12 @@ from pathlib import Path
 
 import numpy as np
 
+from jkrdem.io.dump_read import read_dump
+
 HERE = Path(__file__).resolve().parent
 CASES = ["off:0", "cdt:0.1", "cdt:0.25", "epsd2:0.25"]
 LOW, HIGH = 0.2, 0.8
 
-
-def read_dump(path) -> dict[str, np.ndarray]:
-    lines = Path(path).read_text().splitlines()
-    head = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    cols = lines[head].split()[2:]
-    data = np.loadtxt(lines[head + 1:], ndmin=2)
-    return {c: data[:, k] for k, c in enumerate(cols)}
 
 
 def heap_angles(p: dict) -> dict:

@@ -161,15 +161,8 @@ def test_bridge_survives_a_neighbour_rebuild():
 
 
 def test_pair_contact_angle_is_the_mean_of_the_types():
-    sim = jkrdem.Simulation(units="si", quiet=True)
-    sim.create_box((-0.05,) * 3, (0.05,) * 3, ntypes=2)
-    sim.set_property("youngsModulus", "peratomtype", [E, E])
-    sim.set_property("poissonsRatio", "peratomtype", [NU, NU])
-    sim.set_property("coefficientRestitution", "peratomtypepair", [[0.9, 0.9], [0.9, 0.9]])
-    sim.set_property("coefficientFriction", "peratomtypepair", [[0.5, 0.5], [0.5, 0.5]])
-    wet(sim, angles=(10.0, 50.0))
+    sim = two_type_sim(angles=(10.0, 50.0))
     sim.set_pair_model(MODEL)
-    sim.set_neighbor(2e-4)
     sim.add_particles([[0.0, 0.0, 0.0], [R1 + R2 - 1e-6, 0.0, 0.0]], radius=[R1, R2],
                       density=RHO, type=[1, 2])
     sim.run(1)
@@ -243,16 +236,21 @@ def test_viscous_energy_dissipated_equals_the_work_of_its_force():
 
 # -- walls -------------------------------------------------------------------------------------
 
-def _wall_sim(angles=(THETA_DEG, 50.0)):
+def two_type_sim(angles=(THETA_DEG, 50.0), eta=ETA):
+    """Two wet types of the same solid with contact angles ``angles``; no pair model yet."""
     sim = jkrdem.Simulation(units="si", quiet=True)
     sim.create_box((-0.05,) * 3, (0.05,) * 3, ntypes=2)
     sim.set_property("youngsModulus", "peratomtype", [E, E])
     sim.set_property("poissonsRatio", "peratomtype", [NU, NU])
     sim.set_property("coefficientRestitution", "peratomtypepair", [[0.9, 0.9], [0.9, 0.9]])
     sim.set_property("coefficientFriction", "peratomtypepair", [[0.5, 0.5], [0.5, 0.5]])
-    wet(sim, eta=0.0, angles=angles)
+    wet(sim, eta=eta, angles=angles)
     sim.set_neighbor(2e-4)
     return sim
+
+
+def _wall_sim(angles=(THETA_DEG, 50.0)):
+    return two_type_sim(angles, eta=0.0)
 
 
 def _wall_theta():
