@@ -115,4 +115,4 @@ class Progress:
             self._live.stop()
             self._live = None
         if not self.quiet and self.todo:
-            self._say(f"{self.label}: {self.done} runs in {_duration(time.time() - self.t0)}")
+            self._say(f"{self.label}: {self.done} run{'s' * (self.done != 1)} in {_duration(time.time() - self.t0)}")
