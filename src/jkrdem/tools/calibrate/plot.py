@@ -54,13 +54,14 @@ def _one(ax, report, param, name, runs) -> None:
     span = (near[-1] - near[0]) if near else 0.0
     fit = report["fit"][param]
     close = [r for r in runs if abs(r["params"][param] - fit) < 0.05 * span]
-    if span and len(close) >= 2:
+    distinct = {r["params"][param] for r in close if r["kind"] == "search"}
+    if span and len(distinct) >= 2:
         inset = ax.inset_axes([0.58, 0.08, 0.38, 0.38])
         _draw(inset, report, param, name, close, legend=False)
         xs = [r["params"][param] for r in close]
         ys = [r["responses"][name] for r in close]
         t = report["targets"][name]
-        pad_x = max(max(xs) - min(xs), 1e-12) * 0.3
+        pad_x = max(max(xs) - min(xs), 0.003 * span) * 0.3
         lo_y, hi_y = min(ys + [t["value"] - t["tol"]]), max(ys + [t["value"] + t["tol"]])
         pad_y = max(hi_y - lo_y, 1e-300) * 0.3
         inset.set_xlim(min(xs) - pad_x, max(xs) + pad_x)
@@ -98,7 +99,7 @@ def _draw(ax, report, param, name, runs, legend: bool) -> None:
     ax.set_ylabel(_label(report, name))
     ax.grid(alpha=0.3)
     if legend:
-        ax.legend(fontsize=8, loc="upper left")
+        ax.legend(fontsize=8, loc="best")
 
 
 def _two(fig, ax, report, params, names, runs) -> None:

@@ -49,7 +49,8 @@ TEMPLATES = {t.name: t for t in (
              units={"mur": "-", "angle": "degrees"},
              summary="a thin rotating drum (r = 50 mm) a third full of JKR spheres: angle, the "
                      "dynamic angle of repose (degrees) of the rolling bed, against mur, the "
-                     "rolling friction coefficient"),
+                     "rolling friction coefficient",
+             variables={"mesh": str(HERE / "drum.stl")}),
 )}
 
 

@@ -63,10 +63,12 @@ def free_surface_angle(x: np.ndarray, z: np.ndarray, r: np.ndarray, radius: floa
     return math.degrees(math.atan(-np.polyfit(prof[:, 0], prof[:, 1], 1)[0]))
 
 
-def drum_angle(sim, samples: int = 6, every: int = 2000) -> float:
+def drum_angle(sim) -> float:
     """Dynamic angle of repose of drum.in: the drum goes on turning for ``samples`` x
-    ``every`` steps, the free surface is fitted after each, the mean angle is the response
-    (one snapshot of a rolling bed is noisy)."""
+    ``every`` steps (the script's variables), the free surface is fitted after each, the mean
+    angle is the response (one snapshot of a rolling bed is noisy)."""
+    samples = int(sim.extract_variable("samples"))
+    every = int(sim.extract_variable("every"))
     angles = []
     for _ in range(samples):
         sim.command(f"run {every}")
