@@ -64,11 +64,13 @@ class Progress:
             self._say(f"{self.label}: {self.skipped} of {total} runs finished before "
                       "(resumed), not run again")
         if self.tty and todo:
+            from rich.console import Console
             from rich.progress import (BarColumn, Progress as Bars, TextColumn,
                                        TimeElapsedColumn, TimeRemainingColumn)
             self._live = Bars(TextColumn("{task.description}"), BarColumn(),
                               TextColumn("{task.completed:.0f}/{task.total:.0f}"),
-                              TimeElapsedColumn(), TimeRemainingColumn(), transient=False)
+                              TimeElapsedColumn(), TimeRemainingColumn(), transient=False,
+                              console=Console(file=self.stream))
             self._overall = self._live.add_task(f"{self.label} ({len(todo)} runs)",
                                                 total=len(todo))
             self._bars: dict[str, int] = {}
@@ -76,7 +78,7 @@ class Progress:
 
     def _say(self, text: str) -> None:
         if self._live is not None:
-            self._live.console.print(text)
+            self._live.console.print(text, markup=False, highlight=False)
         else:
             print(text, file=self.stream, flush=True)
 
@@ -115,4 +117,5 @@ class Progress:
             self._live.stop()
             self._live = None
         if not self.quiet and self.todo:
-            self._say(f"{self.label}: {self.done} run{'s' * (self.done != 1)} in {_duration(time.time() - self.t0)}")
+            runs = f"{self.done} run{'s' * (self.done != 1)}"
+            self._say(f"{self.label}: {runs} in {_duration(time.time() - self.t0)}")

@@ -33,7 +33,8 @@ def table(cases: list[Case], outcomes: dict[str, dict], out: Path,
         for key in results:
             row[key] = rec.get("results", {}).get(key, math.nan)
         row.update(status=rec.get("status", "missing"), error=rec.get("error", ""),
-                   attempts=rec.get("attempts") or rec.get("attempt", 0), seconds=rec.get("seconds", math.nan),
+                   attempts=rec.get("attempts") or rec.get("attempt", 0),
+                   seconds=rec.get("seconds", math.nan),
                    log=os.path.join("runs", case.name, "log.jkrdem"))
         rows.append(row)
     return names + results + list(FIXED), rows
