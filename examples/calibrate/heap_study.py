@@ -33,7 +33,9 @@ def main(argv=None) -> int:
                   "--seeds", "3", "--workers", str(args.workers), "--out", str(out)])
     start = time.time()
     report = calibrate(opts)
-    report["wall_s"] = round(time.time() - start, 1)
+    # the runs' own times: a rerun of this study resumes them and takes a second
+    report["this_invocation_wall_s"] = round(time.time() - start, 1)
+    report["run_seconds_total"] = round(sum(r["seconds"] or 0 for r in report["runs"]), 1)
     report["reached_within_1_degree"] = abs(report["response_at_fit"]["angle"]
                                             - args.target) <= 1.0
     for run in report["runs"]:            # paths relative to this folder, not this machine
@@ -42,7 +44,8 @@ def main(argv=None) -> int:
     (HERE / "heap_results.json").write_text(json.dumps(report, indent=1) + "\n")
     shutil.copy(out / "calibration.png", HERE / "heap_calibration.png")
     print(describe(report))
-    print(f"wall time {report['wall_s']:.0f} s -> heap_results.json, heap_calibration.png")
+    print(f"{report['run_seconds_total']:.0f} s in the runs, {report['this_invocation_wall_s']:.0f}"
+          " s now -> heap_results.json, heap_calibration.png")
     return 0 if report["reached_within_1_degree"] and report["search_runs"] <= 12 else 1
 
 

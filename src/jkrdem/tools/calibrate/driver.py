@@ -51,6 +51,7 @@ class Evaluator:
                               "responses": dict(zip([t.name for t in self.opts.targets], r))
                               if r else None, "status": rec.get("status"),
                               "error": rec.get("error", ""), "resumed": rec.get("resumed", False),
+                              "seconds": rec.get("seconds"),
                               "log": str(self.config.run_dir(case) / "log.jkrdem")})
             responses.append(r)
         return responses
