@@ -112,3 +112,20 @@ def test_heap_template_machinery_on_a_short_run(tmp_path):
     assert runs[-1]["case"].endswith("seed=15485863")
     assert math.isfinite(report["fit_std"]["mur"])
     assert (tmp_path / "calibration.png").is_file()
+
+
+def test_two_parameters_to_two_targets_on_own_script(tmp_path):
+    # in.tiny: the sphere diameter d (its own equal-style variable, overridden by -var as on
+    # the command line) sets the mass; gamma and d together set the force after 200 steps
+    d, rho = 0.0021, 2500.0
+    mass = rho * math.pi * d ** 3 / 6
+    report = calibrate(parse([str(TINY), "--param", "gamma", "0.02", "0.1", "--param", "d",
+                              "0.0015", "0.0025", "--target", "c_fp=1e-4", "--target",
+                              f"mass[2]={mass!r}", "--tol", "2%", "-var", "steps", "200",
+                              "--max-runs", "24", "--workers", "2", "--out",
+                              str(tmp_path / "out"), "--quiet"]))
+    assert report["converged"], report["why"]
+    assert report["fit"]["d"] == pytest.approx(d, rel=0.02)
+    assert report["response_at_fit"]["c_fp"] == pytest.approx(1e-4, rel=0.02)
+    assert report["search_runs"] <= 24 and len(report["slope"]) == 2
+    assert (tmp_path / "out" / "calibration.png").is_file()

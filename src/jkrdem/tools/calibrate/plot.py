@@ -111,7 +111,7 @@ def _two(fig, ax, report, params, names, runs) -> None:
     from matplotlib.colors import LogNorm
     cs = [max(misfit(r), 1e-3) for r in runs]
     sc = ax.scatter(xs, ys, c=cs, cmap="viridis_r", norm=LogNorm(), s=40, zorder=3)
-    fig.colorbar(sc, ax=ax, label="misfit (sqrt of the sum of (r - target)^2 / tol^2)")
+    fig.colorbar(sc, ax=ax, label="misfit  sqrt(sum((r - target) / tol)^2)")
     for r, x, y in zip(runs, xs, ys):
         ax.annotate(str(r["n"]), (x, y), fontsize=8, xytext=(4, 4), textcoords="offset points")
     fit = [report["fit"][p] for p in params]
