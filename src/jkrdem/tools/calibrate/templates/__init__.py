@@ -47,9 +47,9 @@ TEMPLATES = {t.name: t for t in (
     Template("drum", {"mur": (0.01, 0.5)}, {"angle": _RESPONSE + "drum_angle"},
              {"angle": "1"}, seed_var="seed", seeds=_SEEDS,
              units={"mur": "-", "angle": "degrees"},
-             summary="a thin rotating drum (r = 50 mm) a third full of JKR spheres: angle, the "
-                     "dynamic angle of repose (degrees) of the rolling bed, against mur, the "
-                     "rolling friction coefficient",
+             summary="a rotating drum (r = 50 mm, a 20 mm slice periodic along its axis) a "
+                     "quarter full of JKR spheres: angle, the dynamic angle of repose (degrees) "
+                     "of the rolling bed, against mur, the rolling friction coefficient",
              variables={"mesh": str(HERE / "drum.stl")}),
 )}
 
