@@ -129,3 +129,11 @@ def test_two_parameters_to_two_targets_on_own_script(tmp_path):
     assert report["response_at_fit"]["c_fp"] == pytest.approx(1e-4, rel=0.02)
     assert report["search_runs"] <= 24 and len(report["slope"]) == 2
     assert (tmp_path / "out" / "calibration.png").is_file()
+
+
+def test_unreachable_target_says_what_the_bounds_give(tmp_path):
+    with pytest.raises(CalibrationError, match="outside the responses the bounds give"):
+        calibrate(parse([str(TINY), "--param", "gamma", "0.02", "0.1", "--target", "c_fp=1",
+                         "-var", "steps", "100", "--out", str(tmp_path), "--quiet"]))
+    report = json.loads((tmp_path / "calibration.json").read_text())
+    assert not report["converged"] and len(report["runs"]) == 2

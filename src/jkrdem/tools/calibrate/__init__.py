@@ -3,7 +3,6 @@ pulloff, heap, drum) to measured targets, on the run machinery of ``jkrdem sweep
 fitted values with their seed-to-seed uncertainty and plots the response. docs/calibrate.md."""
 from __future__ import annotations
 
-import sys
 
 from .options import CalibrateOptions, parse
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -79,6 +78,18 @@ def _uncertainty(opts, search: Search, x: np.ndarray, spread: np.ndarray) -> tup
     return J.tolist(), np.sqrt(np.diag(cov))
 
 
+def _search(opts, evaluate, targets, tols) -> Search:
+    if len(opts.params) == 1:
+        p = opts.params[0]
+        return bracket_1d(evaluate, p.lo, p.hi, targets[0], tols[0], opts.max_runs)
+    return refine_2d(evaluate, [p.lo for p in opts.params], [p.hi for p in opts.params],
+                     targets, tols, opts.max_runs)
+
+
+def _write(out, report: dict) -> None:
+    atomic_write(str(out / "calibration.json"), (json.dumps(report, indent=1) + "\n").encode())
+
+
 def calibrate(opts: CalibrateOptions) -> dict:
     out = opts.out
     out.mkdir(parents=True, exist_ok=True)
@@ -94,18 +105,19 @@ def calibrate(opts: CalibrateOptions) -> dict:
     targets = [t.value for t in opts.targets]
     tols = [t.tol for t in opts.targets]
     try:
-        if len(opts.params) == 1:
-            p = opts.params[0]
-            search = bracket_1d(evaluate, p.lo, p.hi, targets[0], tols[0], opts.max_runs)
-        else:
-            search = refine_2d(evaluate, [p.lo for p in opts.params],
-                               [p.hi for p in opts.params], targets, tols, opts.max_runs)
+        search = _search(opts, evaluate, targets, tols)
         x = np.array(search.points[search.best], float)
         samples = [search.responses[search.best]]
         extra = opts.seeds[1:1 + opts.n_seeds] if opts.seed_var else []
         if extra:
             samples += [r for r in evaluate.run([tuple(x)] * len(extra), extra, "seeds")
                         if r is not None]
+    except CalibrationError as err:
+        # the runs so far are worth seeing (why the bounds do not reach the target)
+        _write(out, {"jkrdem": __version__, "script": str(opts.script), "converged": False,
+                     "why": err.message, "params": [vars(p) for p in opts.params],
+                     "runs": evaluate.runs})
+        raise
     finally:
         backend.close()
     samples = np.array(samples, float)
@@ -132,7 +144,7 @@ def calibrate(opts: CalibrateOptions) -> dict:
         "units": opts.units,
         "runs": evaluate.runs,
     }
-    atomic_write(str(out / "calibration.json"), (json.dumps(report, indent=1) + "\n").encode())
+    _write(out, report)
     from .plot import plot
     if plot(out / "calibration.png", report):
         report["plot"] = str(out / "calibration.png")
