@@ -41,9 +41,9 @@ TEMPLATES = {t.name: t for t in (
     Template("heap", {"mur": (0.02, 0.6)}, {"angle": _RESPONSE + "heap_angle"},
              {"angle": "0.5"}, seed_var="seed", seeds=_SEEDS,
              units={"mur": "-", "angle": "degrees"},
-             summary="a quasi-2D heap of ~1000 JKR spheres (r = 1 mm) collapsing from a column: "
-                     "angle, the static angle of repose (degrees), against mur, the rolling "
-                     "friction coefficient"),
+             summary="a quasi-2D heap of ~1200 JKR spheres (r = 0.9-1.1 mm) collapsing from a "
+                     "column: angle, the static angle of repose (degrees), against mur, the "
+                     "rolling friction coefficient"),
     Template("drum", {"mur": (0.01, 0.5)}, {"angle": _RESPONSE + "drum_angle"},
              {"angle": "1"}, seed_var="seed", seeds=_SEEDS,
              units={"mur": "-", "angle": "degrees"},
