@@ -19,8 +19,12 @@ def plot(path: Path, report: dict) -> bool:
     names = list(report["targets"])
     ok = [r for r in report["runs"] if r["responses"]]
     if len(params) == 1:
-        fig, axes = plt.subplots(1, len(names), figsize=(6.4, 4.6), squeeze=False)
-        _one(axes[0, 0], report, params[0], names[0], ok)
+        close = _near_fit(report, params[0], ok)
+        fig, axes = plt.subplots(1, 2 if close else 1, figsize=(11, 4.8) if close else (6.4, 4.8),
+                                 squeeze=False, width_ratios=[1.5, 1] if close else None)
+        _draw(axes[0, 0], report, params[0], names[0], ok, legend=True)
+        if close:
+            _zoom(axes[0, 1], report, params[0], names[0], close)
     else:
         fig, axes = plt.subplots(1, 1, figsize=(6.4, 5.2), squeeze=False)
         _two(fig, axes[0, 0], report, params, names, ok)
@@ -47,29 +51,27 @@ def _label(report, name: str) -> str:
     return f"{name} ({unit})" if unit and unit != "-" else name
 
 
-def _one(ax, report, param, name, runs) -> None:
-    _draw(ax, report, param, name, runs, legend=True)
-    # the last runs crowd round the fit: an inset shows them apart
-    near = sorted(r["params"][param] for r in runs if r["kind"] == "search")
-    span = (near[-1] - near[0]) if near else 0.0
+def _near_fit(report, param, runs) -> list:
+    """The runs close to the fit, when at least two search runs are (they crowd round it)."""
+    xs = sorted(r["params"][param] for r in runs if r["kind"] == "search")
+    span = (xs[-1] - xs[0]) if xs else 0.0
     fit = report["fit"][param]
-    close = [r for r in runs if abs(r["params"][param] - fit) < 0.05 * span]
-    distinct = {r["params"][param] for r in close if r["kind"] == "search"}
-    if span and len(distinct) >= 2:
-        inset = ax.inset_axes([0.58, 0.08, 0.38, 0.38])
-        _draw(inset, report, param, name, close, legend=False)
-        xs = [r["params"][param] for r in close]
-        ys = [r["responses"][name] for r in close]
-        t = report["targets"][name]
-        pad_x = max(max(xs) - min(xs), 0.003 * span) * 0.3
-        lo_y, hi_y = min(ys + [t["value"] - t["tol"]]), max(ys + [t["value"] + t["tol"]])
-        pad_y = max(hi_y - lo_y, 1e-300) * 0.3
-        inset.set_xlim(min(xs) - pad_x, max(xs) + pad_x)
-        inset.set_ylim(lo_y - pad_y, hi_y + pad_y)
-        inset.tick_params(labelsize=6)
-        inset.set_xlabel("")
-        inset.set_ylabel("")
-        inset.set_title("near the fit", fontsize=7)
+    close = [r for r in runs if abs(r["params"][param] - fit) < 0.08 * span]
+    return close if len({r["params"][param] for r in close if r["kind"] == "search"}) >= 2 \
+        else []
+
+
+def _zoom(ax, report, param, name, close) -> None:
+    _draw(ax, report, param, name, close, legend=False)
+    xs = [r["params"][param] for r in close]
+    ys = [r["responses"][name] for r in close]
+    t = report["targets"][name]
+    pad_x = (max(xs) - min(xs)) * 0.15
+    lo_y, hi_y = min(ys + [t["value"] - t["tol"]]), max(ys + [t["value"] + t["tol"]])
+    pad_y = max(hi_y - lo_y, 1e-300) * 0.15
+    ax.set_xlim(min(xs) - pad_x, max(xs) + pad_x)
+    ax.set_ylim(lo_y - pad_y, hi_y + pad_y)
+    ax.set_title("near the fit", fontsize=9)
 
 
 def _draw(ax, report, param, name, runs, legend: bool) -> None:

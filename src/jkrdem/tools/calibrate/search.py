@@ -92,17 +92,15 @@ def bracket_1d(evaluate, lo: float, hi: float, target: float, tol: float,
         b, fb = x, fx
 
 
-def local_slope(search: Search, x: float, target: float) -> float:
-    """dr/dx at the fit: the secant through the nearest evaluated points on either side of the
-    target (the response crosses it between them)."""
-    pts = [(p[0], r[0]) for p, r in zip(search.points, search.responses) if r is not None]
-    above = [q for q in pts if q[1] >= target]
-    below = [q for q in pts if q[1] < target]
-    if not above or not below:
+def local_slope(search: Search, x: float, target: float, k: int = 4) -> float:
+    """dr/dx at the fit: the least-squares slope of the ``k`` runs nearest to it. Not the
+    secant of the two nearest: on a noisy response (a heap's angle) two runs close together
+    give a slope of their noise."""
+    pts = sorted(((p[0], r[0]) for p, r in zip(search.points, search.responses)
+                  if r is not None), key=lambda q: abs(q[0] - x))[:k]
+    if len({q[0] for q in pts}) < 2:
         return math.nan
-    p = min(above, key=lambda q: abs(q[0] - x))
-    q = min(below, key=lambda q: abs(q[0] - x))
-    return (p[1] - q[1]) / (p[0] - q[0]) if p[0] != q[0] else math.nan
+    return float(np.polyfit([q[0] for q in pts], [q[1] for q in pts], 1)[0])
 
 
 def _grid(centre, half, lo, hi) -> list[tuple]:

@@ -13,6 +13,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ...io.atomic import atomic_write
 from .grid import Case
 from .worker import RESULT
 
@@ -82,7 +83,7 @@ def run_case(job: dict) -> dict:
         attempt += 1
         spec = {**job["spec"], "attempt": attempt}
         spec_path = run_dir / "spec.json"
-        spec_path.write_text(json.dumps(spec, indent=1))
+        atomic_write(str(spec_path), json.dumps(spec, indent=1).encode())
         with open(run_dir / SCREEN, "w") as screen:
             rc = subprocess.call([sys.executable, "-m", "jkrdem.tools.sweep.worker",
                                   str(spec_path)], cwd=run_dir, env=env, stdout=screen,
