@@ -104,3 +104,11 @@ def test_bad_command_lines():
         parse([str(TINY), "-var", "a", "1", "--result", "c_fp"])
     with pytest.raises(InputError, match="cannot open"):
         parse(["nope.in", "-var", "a", "1"])
+
+
+def test_scheduler_without_dask_names_the_extra(monkeypatch):
+    import sys
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)     # import fails
+    from jkrdem.tools.sweep.backends import make_backend
+    with pytest.raises(InputError, match=r"jkrdem\[dask\]"):
+        make_backend(2, "tcp://127.0.0.1:8786")
