@@ -186,3 +186,23 @@ def test_var_takes_several_values_and_negative_numbers():
     opts = cli.parse_args(["run", "in.x", "-var", "L", "1", "-2", "3e-1", "--quiet", "-v", "M",
                            "-0.5"])
     assert opts.variables == {"L": ["1", "-2", "3e-1"], "M": ["-0.5"]} and opts.quiet
+
+
+def test_run_script_returns_the_simulation_and_quit_status(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    script = TINY.replace('print "N = ${N} at step $(step)"', "variable d equal 2*${D}")
+    (tmp_path / "in.t").write_text(script + "quit 4\n")
+    sim, status = cli.run_script(["in.t", "--quiet", "-var", "D", "3", "--log", "none"])
+    assert status == 4 and sim.step == 10 and sim.extract_variable("d") == 6.0
+    with pytest.raises(jkrdem.InputError, match="--threads needs a positive integer"):
+        cli.run_script(["in.t", "--threads", "0"])
+
+
+def test_a_tool_internal_error_is_one_line_with_status_1(monkeypatch, capsys):
+    def broken(name, argv):
+        raise ZeroDivisionError("deep in a tool")
+    monkeypatch.setattr("jkrdem.tools.main", broken)
+    assert cli.main(["sweep", "in.x"]) == 1
+    assert capsys.readouterr().err.splitlines() == [
+        "jkrdem sweep: internal error: ZeroDivisionError: deep in a tool (run with --debug for "
+        "the traceback)"]

@@ -4,6 +4,9 @@
                        [--allow-write DIR ...]
     jkrdem check in.file [-var NAME VALUE ...]
     jkrdem -in in.file [...]          (LAMMPS style: the same as run)
+    jkrdem validate [--out DIR] [--quick]
+    jkrdem sweep in.file -var NAME V1 V2 ... [-var ...] [--workers N] [--scheduler ADDRESS]
+    jkrdem calibrate (in.file | --template pulloff|heap|drum) --target NAME=VALUE [...]
     jkrdem --version
 
 Exit status: 0 done; 2 an error in the script or the command line (one line on stderr, no
@@ -27,6 +30,7 @@ usage: jkrdem run IN_FILE [-var NAME VALUE ...] [--threads N] [--quiet] [--debug
                   [--allow-write DIR ...]
        jkrdem check IN_FILE [-var NAME VALUE ...] [--debug]
        jkrdem -in IN_FILE [options]     (LAMMPS style, the same as 'run')
+       jkrdem validate|sweep|calibrate ...   (each has its own --help)
        jkrdem --version"""
 
 HELP = USAGE + """
@@ -36,6 +40,11 @@ commands:
            file (default log.jkrdem in the working directory)
   check    read and validate a script without running it: every problem is printed as
            'file:line: command: ...', then a summary; exit status 2 if there are any
+  validate   run the physics validation cases, write an HTML report (docs/validate.md)
+  sweep      run a script over the Cartesian product of -var values, in parallel (local
+             processes or a dask cluster); results.csv/.parquet/.png, resumable (docs/sweep.md)
+  calibrate  fit one or two parameters to measured targets (templates: pulloff, heap, drum),
+             with seed-to-seed uncertainty and a response plot (docs/calibrate.md)
 
 options:
   -var NAME V1 [V2 ...]  define NAME as an index variable (-v too); the script's own
@@ -226,6 +235,21 @@ def _run(opts: Options, session: _Session) -> int:
     return runner.quit_status or 0
 
 
+def run_script(argv: list[str]):
+    """Runs a script as ``jkrdem run ARGV`` would (its options, write confinement and log
+    file) and returns ``(simulation, quit status)``, for the front ends built on the command
+    line (each run of ``jkrdem sweep``). Errors are raised, not printed: a JkrdemError, an
+    :class:`~jkrdem.core.errors.InputError` for a malformed ARGV."""
+    from .core.errors import InputError
+    try:
+        opts = parse_args(["run", *argv])
+    except UsageError as exc:
+        raise InputError(f"jkrdem run: {exc}") from None
+    session = _Session()
+    status = _run(opts, session)
+    return session.sim, status
+
+
 def _check(opts: Options, session: _Session) -> int:
     from . import Simulation
     from .core.errors import JkrdemError
@@ -325,6 +349,14 @@ def _tool(name: str, argv: list[str]) -> int:
     except KeyboardInterrupt:
         print(f"jkrdem {name}: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:
+        if "--debug" in argv:
+            traceback.print_exc()
+        else:
+            text = " ".join(f"{type(exc).__name__}: {exc}".split())
+            print(f"jkrdem {name}: internal error: {text} (run with --debug for the traceback)",
+                  file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -30,15 +30,11 @@ def _test_kill(spec: dict) -> None:
 def run_script(spec: dict):
     """The script run as ``jkrdem run`` runs it (its write confinement, its log file);
     returns the finished simulation and the script's ``quit`` status."""
-    from ... import cli
-    argv = ["run", spec["script"], "--log", "log.jkrdem"]
+    from ...cli import run_script as run_like_cli
+    argv = [spec["script"], "--log", "log.jkrdem"]
     for name, value in spec["variables"].items():
         argv += ["-var", name, value]
-    argv += ["--threads", str(spec["threads"])]
-    opts = cli.parse_args(argv)
-    session = cli._Session()
-    status = cli._run(opts, session)
-    return session.sim, status
+    return run_like_cli(argv + ["--threads", str(spec["threads"])])
 
 
 def evaluate(sim, results: list[list[str]]) -> dict:
