@@ -36,10 +36,10 @@ usage: jkrdem run IN_FILE [-var NAME VALUE ...] [--threads N] [--quiet] [--debug
 HELP = USAGE + """
 
 commands:
-  run      run an input script (LIGGGHTS/LAMMPS syntax); every log line also goes to the log
-           file (default log.jkrdem in the working directory)
-  check    read and validate a script without running it: every problem is printed as
-           'file:line: command: ...', then a summary; exit status 2 if there are any
+  run        run an input script (LIGGGHTS/LAMMPS syntax); every log line also goes to the
+             log file (default log.jkrdem in the working directory)
+  check      read and validate a script without running it: every problem is printed as
+             'file:line: command: ...', then a summary; exit status 2 if there are any
   validate   run the physics validation cases, write an HTML report (docs/validate.md)
   sweep      run a script over the Cartesian product of -var values, in parallel (local
              processes or a dask cluster); results.csv/.parquet/.png, resumable (docs/sweep.md)
