@@ -1,5 +1,6 @@
-"""Shared set-up for the physics tests, and the closed-form JKR theory (spec §3, §4) written
-out independently of the engine, so the tests compare the code with the formulas."""
+"""Shared set-up for the physics tests. The closed forms (JKR theory of docs/spec.md §3, §4, E*)
+live in jkrdem.tools.validate.theory, written out independently of the engine's kernels, so the
+tests and ``jkrdem validate`` compare the code with one set of formulas."""
 from __future__ import annotations
 
 import math
@@ -7,6 +8,8 @@ import math
 import numpy as np
 
 import jkrdem
+from jkrdem.tools.validate import theory as _theory
+from jkrdem.tools.validate.theory import JKRTheory  # noqa: F401  (the tests import it from here)
 
 E, NU, RHO = 1e7, 0.25, 2500.0
 GAMMA = 0.05            # cohesionEnergyDensity (surface energy of one surface)
@@ -14,7 +17,8 @@ W = 2 * GAMMA           # work of adhesion
 
 
 def e_star(E1=E, nu1=NU, E2=E, nu2=NU) -> float:
-    return 1.0 / ((1 - nu1 ** 2) / E1 + (1 - nu2 ** 2) / E2)
+    """E* of docs/spec.md §0, by default for two spheres of the test material."""
+    return _theory.e_star(E1, nu1, E2, nu2)
 
 
 def make_sim(model: str, *, e: float = 0.5, mu: float = 0.5, gamma: float | None = GAMMA,
@@ -31,34 +35,6 @@ def make_sim(model: str, *, e: float = 0.5, mu: float = 0.5, gamma: float | None
     sim.set_pair_model(model)
     sim.set_neighbor(skin)
     return sim
-
-
-class JKRTheory:
-    """Universal JKR curve for work of adhesion w, E* and R*: parametrised by â = a/a_0."""
-
-    def __init__(self, w: float, Es: float, R: float):
-        self.w, self.Es, self.R = w, Es, R
-        self.a0 = (9 * math.pi * w * R ** 2 / (2 * Es)) ** (1 / 3)
-        self.Fc = 1.5 * math.pi * w * R
-        self.delta_c = 0.75 * (math.pi ** 2 * w ** 2 * R / Es ** 2) ** (1 / 3)
-
-    def delta(self, a_hat):
-        a = np.asarray(a_hat) * self.a0
-        return a ** 2 / self.R - np.sqrt(2 * math.pi * self.w * a / self.Es)
-
-    def force(self, a_hat):
-        a = np.asarray(a_hat) * self.a0
-        return 4 * self.Es * a ** 3 / (3 * self.R) - np.sqrt(8 * math.pi * self.w * self.Es * a ** 3)
-
-    def a_hat_of_delta(self, delta):
-        """Invert δ(â) on the stable branch by bisection (independent of the engine's Newton)."""
-        lo, hi = 6 ** (-2 / 3), 1.0
-        while self.delta(hi) < delta:
-            hi *= 2
-        for _ in range(200):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if self.delta(mid) < delta else (lo, mid)
-        return 0.5 * (lo + hi)
 
 
 def place_pair(sim, r1: float, r2: float, gap: float, v_rel: float = 0.0):

@@ -1,0 +1,77 @@
+"""What a validation case returns: the curves it measured and the theory it compares them with,
+and one or more checks (error, tolerance, why), all plain data so results.json holds them."""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+
+@dataclass
+class Check:
+    """One compared quantity: ``error`` must not exceed ``tolerance`` (same units, stated in
+    ``metric``); ``why`` justifies the tolerance."""
+    name: str
+    error: float
+    tolerance: float
+    metric: str
+    why: str
+
+    @property
+    def passed(self) -> bool:
+        return math.isfinite(self.error) and self.error <= self.tolerance
+
+
+@dataclass
+class Series:
+    """A curve of a figure: ``kind`` is "measured" (markers) or "theory" (a line)."""
+    label: str
+    x: list
+    y: list
+    kind: str = "measured"
+    style: str = ""          # matplotlib format string, optional
+
+
+@dataclass
+class Panel:
+    """One axes of a figure."""
+    xlabel: str
+    ylabel: str
+    series: list[Series] = field(default_factory=list)
+    title: str = ""
+    xlog: bool = False
+    ylog: bool = False
+    shade: tuple | None = None     # (x0, x1, label): the compared range
+
+
+@dataclass
+class CaseResult:
+    name: str
+    title: str
+    theory: str               # the equations in words
+    spec: str                 # e.g. "docs/spec.md §4"
+    checks: list[Check]
+    panels: list[Panel]
+    notes: str = ""
+    seconds: float = 0.0
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+    @property
+    def worst(self) -> Check:
+        """The check closest to (or furthest over) its tolerance."""
+        return max(self.checks, key=lambda c: (not c.passed, c.error / c.tolerance
+                                               if c.tolerance > 0 else math.inf))
+
+    def to_json(self) -> dict:
+        d = asdict(self)
+        d["passed"] = self.passed
+        for c, dc in zip(self.checks, d["checks"]):
+            dc["passed"] = c.passed
+        return d
+
+
+def as_list(values) -> list:
+    """Floats for JSON (NaN written as None)."""
+    return [None if not math.isfinite(float(v)) else float(v) for v in values]
