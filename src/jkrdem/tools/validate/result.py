@@ -18,7 +18,7 @@ class Check:
 
     @property
     def passed(self) -> bool:
-        return math.isfinite(self.error) and self.error <= self.tolerance
+        return bool(math.isfinite(self.error) and self.error <= self.tolerance)
 
 
 @dataclass
@@ -69,7 +69,20 @@ class CaseResult:
         d["passed"] = self.passed
         for c, dc in zip(self.checks, d["checks"]):
             dc["passed"] = c.passed
-        return d
+        return _plain(d)
+
+
+def _plain(obj):
+    """JSON-ready: numpy scalars as Python ones, NaN and ±inf as None (strict JSON)."""
+    if isinstance(obj, dict):
+        return {k: _plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_plain(v) for v in obj]
+    if hasattr(obj, "item"):                  # numpy scalar
+        obj = obj.item()
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
 
 
 def as_list(values) -> list:
