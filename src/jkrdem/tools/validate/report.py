@@ -44,6 +44,7 @@ def _floats(values) -> np.ndarray:
 def figure(result: CaseResult, path: Path, plt) -> None:
     """One figure per case: a panel per axes, theory as lines, measured as markers, each axes
     labelled with units, a legend, and the case's title."""
+    from matplotlib.ticker import FuncFormatter
     n = len(result.panels)
     cols = min(n, 3)
     rows = math.ceil(n / cols)
@@ -53,7 +54,10 @@ def figure(result: CaseResult, path: Path, plt) -> None:
             ax.axvspan(panel.shade[0], panel.shade[1], color="#dde8ff", label=panel.shade[2])
         for s in panel.series:
             style = s.style or ("-" if s.kind == "theory" else "o")
-            kw = {"mfc": "none", "ms": 5} if s.kind == "measured" else {"lw": 1.5}
+            if s.kind == "measured":   # theory drawn over the markers; dense curves thinned
+                kw = {"mfc": "none", "ms": 5, "zorder": 2, "markevery": max(1, len(s.x) // 60)}
+            else:
+                kw = {"lw": 1.3, "zorder": 3}
             ax.plot(_floats(s.x), _floats(s.y), style, label=s.label, **kw)
         ax.set_xlabel(panel.xlabel)
         ax.set_ylabel(panel.ylabel)
@@ -62,6 +66,14 @@ def figure(result: CaseResult, path: Path, plt) -> None:
             ax.set_xscale("log")
         if panel.ylog:
             ax.set_yscale("log")
+        for axis, log in ((ax.xaxis, panel.xlog), (ax.yaxis, panel.ylog)):
+            if log:              # plain numbers, minor labels only at 2 and 5 (no overlap)
+                axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+                axis.set_minor_formatter(FuncFormatter(
+                    lambda v, _: f"{v:g}" if f"{v:.1e}"[0] in "25" else ""))
+            else:                # 1e-4-sized ticks as 1.2 ×1e-4, not 0.00012 (they overlap)
+                ax.ticklabel_format(axis="x" if axis is ax.xaxis else "y", style="sci",
+                                    scilimits=(-3, 4))
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     for ax in list(axes.flat)[n:]:
@@ -111,7 +123,7 @@ def _html(results, meta, pngs, have_plots) -> str:
             f"pass</b>. Each case compares the installed engine with a closed form of "
             f"docs/spec.md; see docs/validate.md for how to read it.</p>")
     if not have_plots:
-        head += f"<p><b>{e(PLOT_HINT)}</b> Every number and verdict is below.</p>"
+        head += f"<p><b>{e(PLOT_HINT, quote=False)}</b> Every number and verdict is below.</p>"
     rows = []
     for r in results:
         for k, c in enumerate(r.checks):

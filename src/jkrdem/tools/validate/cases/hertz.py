@@ -61,7 +61,7 @@ def restitution(quick: bool) -> CaseResult:
 
 
 def contact_time(quick: bool) -> CaseResult:
-    speeds = [0.1, 1.0] if quick else list(np.geomspace(0.01, 3.0, 8))
+    speeds = [0.01, 0.1, 1.0] if quick else list(np.geomspace(0.01, 3.0, 8))
     t_meas, f_meas, f_theory = [], [], []
     for v in speeds:
         _, rec, dt = head_on(1.0, v, 1000, record=True)
