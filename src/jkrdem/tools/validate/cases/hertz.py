@@ -13,6 +13,7 @@ from ..result import CaseResult, Check, Panel, Series, as_list
 from ._setup import ES, HERTZ, MASS, R, Recorder, make_sim, place_pair
 
 R_STAR, M_STAR = R / 2, MASS / 2
+STEPS = 5000           # per contact time in the contact-time case: resolves it to 2/STEPS
 
 
 def _t_c(v):
@@ -64,7 +65,7 @@ def contact_time(quick: bool) -> CaseResult:
     speeds = [0.01, 0.1, 1.0] if quick else list(np.geomspace(0.01, 3.0, 8))
     t_meas, f_meas, f_theory = [], [], []
     for v in speeds:
-        _, rec, dt = head_on(1.0, v, 1000, record=True)
+        _, rec, dt = head_on(1.0, v, STEPS, record=True)
         fx = np.abs(np.array(rec.f)[:, 0])
         t_meas.append(np.count_nonzero(fx) * dt)
         f_meas.append(fx.max())
@@ -78,11 +79,13 @@ def contact_time(quick: bool) -> CaseResult:
         "hertz_contact_time", "Hertz contact time and peak force",
         "Undamped Hertz impact (e = 1): δ_max = (15 m* v²/(16 E* sqrt(R*)))^(2/5), "
         "t_c = 2.9432 δ_max/v, F_max = (4/3)E* sqrt(R*) δ_max^(3/2).", "docs/spec.md §1",
-        [Check("contact time", err_t, 1e-2, "max |t_c/t_theory − 1|",
-               "counting whole steps resolves the duration to ~2Δt = 0.2 % of t_c (Δt = t_c/1000)"),
-         Check("peak force", err_f, 1e-2, "max |F_max/F_theory − 1|",
-               "sampling the peak at 1000 steps per contact misses it by ~(π/1000)² ≈ 1e-5; 1 % "
-               "still catches a wrong E*, R* or factor")],
+        [Check("contact time", err_t, 1e-3, "max |t_c/t_theory − 1|",
+               "counting whole steps resolves the duration to 2Δt = 0.04 % of t_c (Δt = t_c/5000); "
+               "a 1 % error in k_n moves t_c by 0.4 %"),
+         Check("peak force", err_f, 1e-4, "max |F_max/F_theory − 1|",
+               "sampling the peak at 5000 steps per contact misses it by ~(π/5000)²/2 ≈ 2e-7 and "
+               "velocity Verlet's O(Δt²) error in δ_max is smaller still; a 1 % error in k_n "
+               "moves F_max by 0.4 %")],
         [Panel("relative impact speed v (m/s)", "contact time t_c (s)", [
             Series("theory: 2.9432 δ_max/v", as_list(grid), as_list([_t_c(v) for v in grid]),
                    "theory", "k-"),
@@ -94,4 +97,4 @@ def contact_time(quick: bool) -> CaseResult:
                   for v in grid]), "theory", "k-"),
              Series("measured", as_list(speeds), as_list(f_meas), style="o")],
              "Hertz: peak force", xlog=True, ylog=True)],
-        notes="Two r = 1 mm spheres, e = 1, Δt = t_c/1000.")
+        notes=f"Two r = 1 mm spheres, e = 1, Δt = t_c/{STEPS}.")
