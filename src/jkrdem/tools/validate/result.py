@@ -23,7 +23,7 @@ class Check:
 
 @dataclass
 class Series:
-    """A curve of a figure: ``kind`` is "measured" (markers) or "theory" (a line)."""
+    """A curve of a figure: ``kind`` is "measured" (markers), "theory" or "line" (lines)."""
     label: str
     x: list
     y: list
@@ -61,8 +61,11 @@ class CaseResult:
     @property
     def worst(self) -> Check:
         """The check closest to (or furthest over) its tolerance."""
-        return max(self.checks, key=lambda c: (not c.passed, c.error / c.tolerance
-                                               if c.tolerance > 0 else math.inf))
+        def ratio(c: Check) -> float:
+            if c.tolerance > 0:
+                return c.error / c.tolerance
+            return 0.0 if c.error == 0 else math.inf     # an exact check that holds: no margin used
+        return max(self.checks, key=lambda c: (not c.passed, ratio(c)))
 
     def to_json(self) -> dict:
         d = asdict(self)

@@ -129,11 +129,14 @@ def coarse_graining(quick: bool) -> CaseResult:
                             0.0, "max(φ_ℓ=1 − 0.575, 0)",
                             "without adhesion the pour packs to 0.599: the 2 % bound is a "
                             "quarter of the effect being scaled"))
-        panels.append(Panel("seed (–)", "bulk packing fraction φ (–)", [
-            Series("ℓ = 1", [1.0], [phi1], "theory", "ks"),
-            Series("ℓ = 1 ± 2 %", [0.5, 4.5, None, 0.5, 4.5],
+        mean2 = float(np.mean(phi2))
+        panels.append(Panel("seed of the ℓ = 2 bed (–)", "bulk packing fraction φ (–)", [
+            Series("reference: ℓ = 1 bed (seed 1)", [0.5, 4.5], [phi1, phi1], "theory", "k-"),
+            Series("reference ± 2 % (the bound)", [0.5, 4.5, None, 0.5, 4.5],
                    [phi1 * 1.02, phi1 * 1.02, None, phi1 * 0.98, phi1 * 0.98], "theory", "k:"),
-            Series("measured, ℓ = 2", [1.0, 2.0, 3.0, 4.0], as_list(phi2), style="o")],
+            Series("measured, ℓ = 2, mean of 4 seeds", [0.5, 4.5], [mean2, mean2], "line",
+                   "C0--"),
+            Series("measured, ℓ = 2", [1.0, 2.0, 3.0, 4.0], as_list(phi2), style="C0o")],
             "coarse-graining: poured JKR bed"))
         notes += (f" Bed: φ(ℓ = 1) = {phi1:.4f}, φ(ℓ = 2) = "
                   + ", ".join(f"{p:.4f}" for p in phi2) + ".")

@@ -40,13 +40,13 @@ def restitution(quick: bool) -> CaseResult:
     speeds = [0.01, 0.1, 1.0] if quick else list(np.geomspace(0.003, 3.0, 10))
     es = [0.3, 0.5, 0.9]
     series, worst = [], 0.0
-    for e in es:
+    for k, e in enumerate(es):
         measured = [head_on(e, v, 500)[0] for v in speeds]
         worst = max(worst, float(np.max(np.abs(np.array(measured) - e))))
         series.append(Series(f"theory: e = {e:g}", [speeds[0], speeds[-1]], [e, e], "theory",
-                             "k-"))
+                             f"C{k}-"))
         series.append(Series(f"measured, input e = {e:g}", as_list(speeds), as_list(measured),
-                             style="o"))
+                             style=f"C{k}o"))
     return CaseResult(
         "hertz_restitution", "Hertz restitution vs impact speed",
         "Hertz spring k_n = (4/3)E*sqrt(R*δ) with the dashpot γ_n = −2 sqrt(5/6) β "
