@@ -10,7 +10,6 @@ about a minute and a half from a cold numba cache; the full report a few minutes
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import tempfile
 import time
@@ -27,9 +26,19 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(f"validate: {message}; usage: {USAGE}")
 
 
+def _names() -> list[str]:
+    from .registry import CASES
+    return list(CASES)
+
+
 def parse(argv: list[str]) -> argparse.Namespace:
-    p = _Parser(prog="jkrdem validate", usage=USAGE, description=__doc__.split("\n\n")[0])
-    p.add_argument("--out", default="validation", help="report folder (default: validation)")
+    p = _Parser(prog="jkrdem validate", usage=USAGE,
+                description="Run the physics validation cases on the installed engine and write "
+                            "report.html, one PNG per case and results.json into DIR. Exit "
+                            "status 0 when every case passes, 1 when any fails.",
+                epilog="cases: " + ", ".join(_names()))
+    p.add_argument("--out", default="validation", metavar="DIR",
+                   help="report folder (default: validation)")
     p.add_argument("--quick", action="store_true", help="few points, short runs (< 2 min)")
     p.add_argument("--case", action="append", default=[], metavar="NAME",
                    help="run only this case (repeatable)")
@@ -127,7 +136,6 @@ def main(argv: list[str]) -> int:
             raise unknown("validation case", name, CASES, command="validate")
     names = opts.case or list(CASES)
     out = writable_folder(opts.out)
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")   # the cases are two-body: no gain
     progress = Progress({n: CASES[n][1 if opts.quick else 2] for n in names}, opts.quiet)
     results, start = [], time.perf_counter()
     try:

@@ -11,8 +11,6 @@ tests/test_coarse_graining_study.py: ℓ = 2 (four seeds) reproduces the ℓ = 1
 fraction within 2 %."""
 from __future__ import annotations
 
-import functools
-
 import numpy as np
 
 import jkrdem
@@ -55,11 +53,6 @@ run $(round(0.3/v_dt))
 """
 
 
-@functools.lru_cache(maxsize=None)
-def _points(quick: bool, l: float):
-    return restitution_points(quick, l)
-
-
 def _in_slab(z, r, a, b):
     """Volume of each sphere between the planes z = a and z = b (spherical segments)."""
     lo, hi = np.clip(a - z, -r, r), np.clip(b - z, -r, r)
@@ -95,8 +88,8 @@ def coarse_graining(quick: bool) -> CaseResult:
     coarse_th = theory.JKRTheory(L_CG * W, ES, L_CG * R / 2)
     v_s = fine_th.sticking_velocity(MASS / 2)
     v_s_coarse = coarse_th.sticking_velocity(L_CG ** 3 * MASS / 2)
-    _, fine = _points(quick, 1.0)
-    _, coarse = _points(quick, L_CG)
+    _, fine = restitution_points(quick, 1.0)
+    _, coarse = restitution_points(quick, L_CG)
     k = np.array([p[0] for p in fine])
     e1, e2 = np.array([p[1] for p in fine]), np.array([p[1] for p in coarse])
     checks = [

@@ -6,6 +6,7 @@ and one step is run (a step, unlike ``run 0``, updates the contact flag), so the
 is the engine's contact law at exactly that overlap."""
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -133,19 +134,22 @@ def force_curve_simplified(quick: bool) -> CaseResult:
         notes=f"Same pair and material as jkr/general; step {h:g} δ_c.")
 
 
+@functools.lru_cache(maxsize=None)
 def restitution_points(quick: bool, l: float = 1.0):
     """(v/v_s, measured e, ended) of head-on impacts of two spheres (e = 1: no dashpot, the
-    neck's hysteresis is the only loss)."""
+    neck's hysteresis is the only loss); radius ℓ·1 mm with ``coarsegraining ℓ``. Lengths
+    (δ_c, δ_max) and so contact times grow as ℓ at the same speed: Δt ∝ ℓ keeps the steps per
+    contact. Cached: the coarse-graining case reuses the ℓ = 1 impacts (deterministic)."""
     factors = [0.8, 1.2, 2.0, 5.0] if quick else [0.6, 0.8, 0.95, 1.05, 1.2, 1.5, 2.0, 3.0,
                                                   5.0, 10.0]
     v_s = TH.sticking_velocity(MASS / 2)
     out = []
     for k in factors:
         stick = k < 1.0
-        e, ended = impact(JKR_GENERAL, k * v_s, 2e-8 if not stick else 5e-8, l=l,
+        e, ended = impact(JKR_GENERAL, k * v_s, l * (2e-8 if not stick else 5e-8), l=l,
                           max_steps=60_000 if stick else 400_000, chunk=2000)
         out.append((k, e if ended else 0.0, ended))
-    return v_s, out
+    return v_s, tuple(out)
 
 
 def restitution_general(quick: bool) -> CaseResult:
