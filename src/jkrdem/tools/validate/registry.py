@@ -18,7 +18,7 @@ CASES: dict[str, tuple[Case, float, float]] = {
     "hertz_restitution": (hertz.restitution, 0.5, 3.0),
     "hertz_contact_time": (hertz.contact_time, 0.2, 1.0),
     "oblique_impact": (oblique.oblique, 1.0, 3.0),
-    "rolling_cdt": (rolling.cdt, 1.0, 1.0),
+    "rolling_cdt": (rolling.cdt, 1.0, 2.0),
     "rolling_epsd2": (rolling.epsd2, 2.0, 2.0),
     "bond_beam_laws": (bond.beam_laws, 1.0, 2.0),
     "bond_cantilever": (bond.cantilever, 1.5, 1.5),

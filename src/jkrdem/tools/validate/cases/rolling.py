@@ -31,8 +31,8 @@ def _rest_overlap(load: float) -> float:
     return (load / (4 / 3 * ES * math.sqrt(R))) ** (2 / 3)
 
 
-def cdt(quick: bool) -> CaseResult:
-    mu_r, v0 = 0.05, 0.05
+def _roll(mu_r: float, v0: float):
+    """(t, v, a_theory) of a sphere set rolling without slip at v0 on the plane, 0.1 s."""
     delta = _rest_overlap(MASS * G)
     lever = R - delta / 2
     sim = _on_plane(CDT, mu_r, delta=delta, v=(v0, 0, 0), w=(0, v0 / lever, 0))
@@ -44,20 +44,31 @@ def cdt(quick: bool) -> CaseResult:
         sim.run(100)
         t.append(sim.time)
         v.append(float(sim.extract("v")[0, 0]))
-    a = theory.cdt_deceleration(mu_r, G, MASS, INERTIA, R, lever)
+    return t, v, theory.cdt_deceleration(mu_r, G, MASS, INERTIA, R, lever)
+
+
+def cdt(quick: bool) -> CaseResult:
+    runs = [(0.05, 0.05)] if quick else [(0.02, 0.1), (0.05, 0.1), (0.1, 0.1)]
+    checks, series = [], []
+    for k, (mu_r, v0) in enumerate(runs):
+        t, v, a = _roll(mu_r, v0)
+        checks.append(Check(f"deceleration, μ_r = {mu_r:g}", rel(fit_slope(t, v), a), 0.01,
+                            "|a_fit/a − 1|",
+                            "the speed is fitted over 0.1 s, while the sphere still rolls; the "
+                            "tangential spring rings slightly about the rolling state "
+                            "(measured deviation ~3e-6); 1 % is the acceptance criterion"))
+        series.append(Series(f"theory: v0 + a t, μ_r = {mu_r:g}", [0.0, t[-1]],
+                             [v0, v0 + a * t[-1]], "theory", f"C{k}-"))
+        series.append(Series(f"measured, μ_r = {mu_r:g}", as_list(t), as_list(v),
+                             style=f"C{k}o"))
     return CaseResult(
         "rolling_cdt", "Rolling resistance cdt: deceleration of a rolling sphere",
         "τ_r = −μ_r k_nδ R* ω_r/|ω_r| with k_nδ = mg at rest on the plane; with the sticking "
         "friction F at the lever ℓ = r − δ/2: m a = F, I a/ℓ = −Fℓ − τ_r, so "
-        "a = −μ_r m g r ℓ/(I + mℓ²) ≈ −(5/7)μ_r g.", "docs/spec.md §6",
-        [Check("deceleration", rel(fit_slope(t, v), a), 0.01, "|a_fit/a − 1|",
-               "the speed is fitted over 0.1 s; the tangential spring rings slightly about the "
-               "rolling state (measured deviation ~3e-6); 1 % is the acceptance criterion")],
-        [Panel("time t (s)", "speed v_x (m/s)", [
-            Series("theory: v0 + a t", [0.0, t[-1]], [v0, v0 + a * t[-1]], "theory", "k-"),
-            Series("measured", as_list(t), as_list(v), style="o")],
-            "cdt: a sphere rolling to rest")],
-        notes=f"r = 1 mm sphere on a plane, μ_r = {mu_r:g}, v0 = {v0:g} m/s, Δt = 1e-5 s.")
+        "a = −μ_r m g r ℓ/(I + mℓ²) ≈ −(5/7)μ_r g.", "docs/spec.md §6", checks,
+        [Panel("time t (s)", "speed v_x (m/s)", series, "cdt: a sphere rolling to rest")],
+        notes="r = 1 mm sphere on a plane, rolling without slip at the start, Δt = 1e-5 s; "
+              + ", ".join(f"μ_r = {m:g} from v0 = {v:g} m/s" for m, v in runs) + ".")
 
 
 def _spring(mu_r: float):
