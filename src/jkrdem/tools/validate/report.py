@@ -75,7 +75,7 @@ def figure(result: CaseResult, path: Path, plt) -> None:
                 ax.ticklabel_format(axis="x" if axis is ax.xaxis else "y", style="sci",
                                     scilimits=(-3, 4))
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc=panel.legend)
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
     verdict = "PASS" if result.passed else "FAIL"

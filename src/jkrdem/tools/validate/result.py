@@ -41,6 +41,7 @@ class Panel:
     xlog: bool = False
     ylog: bool = False
     shade: tuple | None = None     # (x0, x1, label): the compared range
+    legend: str = "best"           # matplotlib legend location
 
 
 @dataclass

@@ -57,7 +57,7 @@ def restitution(quick: bool) -> CaseResult:
                "2e-5 to 3e-4 (largest for e = 0.3 at low speed); a wrong β, γ_n factor or m* "
                "moves e by more than 1e-3")],
         [Panel("relative impact speed v (m/s)", "coefficient of restitution e (–)", series,
-               "Hertz: restitution independent of speed", xlog=True)],
+               "Hertz: restitution independent of speed", xlog=True, legend="center right")],
         notes="Two r = 1 mm spheres, E = 10 MPa, ν = 0.25, Δt = t_c/500.")
 
 
