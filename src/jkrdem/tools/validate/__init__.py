@@ -63,11 +63,14 @@ def writable_folder(path: str) -> Path:
 
 class Progress:
     """One bar (rich, on a terminal) or one line per case; the ETA comes from the registry's
-    expected seconds scaled by how fast the cases so far ran against their expectation."""
+    expected seconds scaled by how fast the cases so far ran against their expectation. The
+    first case carries the engine's one-time compilation (~25 s from a cold cache), so once
+    others have run it is left out of that rate."""
 
     def __init__(self, weights: dict[str, float], quiet: bool):
         self.weights, self.quiet = weights, quiet
         self.total, self.done, self.start = sum(weights.values()), 0.0, time.perf_counter()
+        self.first: tuple[float, float] | None = None      # (weight, seconds) of case 1
         self.bar = self.task = None
         if not quiet and sys.stderr.isatty():
             try:
@@ -87,7 +90,10 @@ class Progress:
     def eta(self) -> str:
         if not self.done:
             return "ETA —"
-        left = (self.total - self.done) * (time.perf_counter() - self.start) / self.done
+        weight, seconds = self.done, time.perf_counter() - self.start
+        if self.first is not None and weight > self.first[0]:
+            weight, seconds = weight - self.first[0], seconds - self.first[1]
+        left = (self.total - self.done) * seconds / max(weight, 1e-9)
         return f"about {left:.0f} s left"
 
     def starting(self, name: str) -> None:
@@ -96,6 +102,8 @@ class Progress:
 
     def finished(self, k: int, name: str, result) -> None:
         self.done += self.weights[name]
+        if self.first is None:
+            self.first = (self.weights[name], time.perf_counter() - self.start)
         verdict = "pass" if result.passed else "FAIL"
         if self.bar is not None:
             self.bar.update(self.task, advance=1, eta=self.eta())
