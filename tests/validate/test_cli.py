@@ -11,9 +11,9 @@ from jkrdem.tools.validate import registry, report
 from jkrdem.tools.validate.result import CaseResult, Check, Panel, Series
 
 
-def _case(error: float):
+def _case(error: float, name: str = "fake"):
     def run(quick: bool) -> CaseResult:
-        return CaseResult("fake", "A stand-in case", "y = x", "docs/spec.md §0",
+        return CaseResult(name, "A stand-in case", "y = x", "docs/spec.md §0",
                           [Check("y", error, 0.1, "|y − x|", "a test")],
                           [Panel("x (m)", "y (m)", [Series("theory: y = x", [0, 1], [0, 1],
                                                            "theory"),
@@ -86,3 +86,34 @@ def test_cli_prints_one_line(tmp_path, capsys):
     assert main(["validate", "--bogus"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "unrecognized arguments" in err[0]
+
+
+def test_jobs_one_and_two_give_the_same_report(monkeypatch, tmp_path):
+    cases = {"a": (_case(0.0, "a"), 0.1, 0.1), "b": (_case(0.05, "b"), 0.1, 0.1)}
+    monkeypatch.setattr(registry, "CASES", cases)
+    docs = []
+    for jobs in ("1", "2"):
+        out = tmp_path / jobs
+        assert validate.main(["--quiet", "--jobs", jobs, "--out", str(out)]) == 0
+        doc = json.loads((out / "results.json").read_text())
+        docs.append([(c["name"], c["checks"]) for c in doc["cases"]])
+    assert docs[0] == docs[1]
+
+
+def test_a_worker_that_dies_fails_its_cases(monkeypatch, tmp_path):
+    import os
+
+    def die(quick):
+        os._exit(3)                  # in the forked worker only (two families: two workers)
+    monkeypatch.setattr(registry, "CASES", {"ok": (_case(0.0, "ok"), 0.1, 0.1),
+                                            "dies": (die, 0.1, 0.1)})
+    assert validate.main(["--quiet", "--jobs", "2", "--out", str(tmp_path)]) == 1
+    doc = json.loads((tmp_path / "results.json").read_text())
+    verdict = {c["name"]: c["passed"] for c in doc["cases"]}
+    assert verdict == {"ok": True, "dies": False}
+    assert "exit code 3" in (tmp_path / "report.html").read_text()
+
+
+def test_jobs_must_be_positive():
+    with pytest.raises(InputError, match="--jobs must be at least 1"):
+        validate.main(["--jobs", "0"])

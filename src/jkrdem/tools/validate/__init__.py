@@ -5,20 +5,24 @@ validation cases (registry.py) on the installed engine and write a report into D
 Exit status 0 when every case passes, 1 when any fails; a bad option or an unwritable DIR is a
 :class:`jkrdem.core.errors.InputError` (the command line prints it as one line, status 2).
 Progress: a bar with the ETA on a terminal, one line per case otherwise, nothing with
-``--quiet``. ``--quick`` (few points, short runs, the kernels shared between cases) takes
-about a minute and a half from a cold numba cache; the full report a few minutes."""
+``--quiet``. ``--jobs N`` (default 2 where there are two cores) spreads the case families
+over worker processes (runner.py). ``--quick`` (few points, short runs, the kernels shared
+between cases) takes one to two minutes from a cold numba cache, mostly compilation; the full
+report a few minutes."""
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import tempfile
 import time
-import traceback
 from pathlib import Path
 
 from jkrdem.core.errors import InputError, unknown
 
-USAGE = "jkrdem validate [--out DIR] [--quick] [--case NAME ...] [--quiet]"
+from .runner import run_all, weights
+
+USAGE = "jkrdem validate [--out DIR] [--quick] [--case NAME ...] [--jobs N] [--quiet]"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -42,9 +46,15 @@ def parse(argv: list[str]) -> argparse.Namespace:
     p.add_argument("--quick", action="store_true", help="few points, short runs (< 2 min)")
     p.add_argument("--case", action="append", default=[], metavar="NAME",
                    help="run only this case (repeatable)")
+    p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1), metavar="N",
+                   help="worker processes (default: 2 where there are 2 cores)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
     p.add_argument("--debug", action="store_true", help="print a failing case's traceback")
-    return p.parse_args(argv)
+    opts = p.parse_args(argv)
+    if opts.jobs < 1:
+        raise InputError(f"validate: --jobs must be at least 1, got {opts.jobs}",
+                         token=str(opts.jobs))
+    return opts
 
 
 def writable_folder(path: str) -> Path:
@@ -62,17 +72,19 @@ def writable_folder(path: str) -> Path:
 
 
 class Progress:
-    """One bar (rich, on a terminal) or one line per case; the ETA comes from the registry's
-    expected seconds scaled by how fast the cases so far ran against their expectation. The
-    first case carries the engine's one-time compilation (~25 s from a cold cache), so once
-    others have run it is left out of that rate."""
+    """One bar (rich, on a terminal) or one line per case. The ETA: the expected seconds of the
+    cases left (runner.weights: cold-cache estimates) scaled by how fast the finished cases ran
+    against theirs, so a warm cache or a second worker shortens it as the run goes."""
 
     def __init__(self, weights: dict[str, float], quiet: bool):
         self.weights, self.quiet = weights, quiet
         self.total, self.done, self.start = sum(weights.values()), 0.0, time.perf_counter()
-        self.first: tuple[float, float] | None = None      # (weight, seconds) of case 1
         self.bar = self.task = None
-        if not quiet and sys.stderr.isatty():
+        self.count = 0
+
+    def open(self) -> None:
+        """Start the bar (on a terminal): after the workers are forked, as it runs a thread."""
+        if not self.quiet and sys.stderr.isatty():
             try:
                 from rich.console import Console
                 from rich.progress import (BarColumn, Progress as Bar, TextColumn,
@@ -82,28 +94,25 @@ class Progress:
                                TimeElapsedColumn(), TextColumn("{task.fields[eta]}"),
                                console=Console(stderr=True))
                 self.bar.start()
-                self.task = self.bar.add_task("validate", total=len(weights),
-                                              case=next(iter(weights), ""), eta="")
+                self.task = self.bar.add_task("validate", total=len(self.weights),
+                                              case=next(iter(self.weights), ""), eta="")
             except ImportError:
                 self.bar = None
 
     def eta(self) -> str:
         if not self.done:
             return "ETA —"
-        weight, seconds = self.done, time.perf_counter() - self.start
-        if self.first is not None and weight > self.first[0]:
-            weight, seconds = weight - self.first[0], seconds - self.first[1]
-        left = (self.total - self.done) * seconds / max(weight, 1e-9)
+        left = (self.total - self.done) * (time.perf_counter() - self.start) / self.done
         return f"about {left:.0f} s left"
 
     def starting(self, name: str) -> None:
         if self.bar is not None:
             self.bar.update(self.task, case=name, eta=self.eta())
 
-    def finished(self, k: int, name: str, result) -> None:
+    def finished(self, name: str, result) -> None:
+        self.count += 1
+        k = self.count
         self.done += self.weights[name]
-        if self.first is None:
-            self.first = (self.weights[name], time.perf_counter() - self.start)
         verdict = "pass" if result.passed else "FAIL"
         if self.bar is not None:
             self.bar.update(self.task, advance=1, eta=self.eta())
@@ -118,24 +127,6 @@ class Progress:
             self.bar.stop()
 
 
-def run_case(name: str, quick: bool, debug: bool = False):
-    """Run one case; an exception becomes a failed result (the report still gets written)."""
-    from .registry import CASES
-    from .result import CaseResult, Check
-    start = time.perf_counter()
-    try:
-        result = CASES[name][0](quick)
-    except Exception as exc:              # a crash is a failed case, shown in the report
-        if debug:
-            traceback.print_exc()
-        text = " ".join(f"{type(exc).__name__}: {exc}".split())
-        result = CaseResult(name, name, "", "", [Check("the case ran", float("inf"), 0.0,
-                                                       "an exception", text)], [],
-                            notes=f"The case raised {text}")
-    result.seconds = time.perf_counter() - start
-    return result
-
-
 def main(argv: list[str]) -> int:
     opts = parse(argv)
     from .registry import CASES
@@ -144,13 +135,10 @@ def main(argv: list[str]) -> int:
             raise unknown("validation case", name, CASES, command="validate")
     names = opts.case or list(CASES)
     out = writable_folder(opts.out)
-    progress = Progress({n: CASES[n][1 if opts.quick else 2] for n in names}, opts.quiet)
-    results, start = [], time.perf_counter()
+    progress = Progress(weights(names, opts.quick, opts.jobs), opts.quiet)
+    start = time.perf_counter()
     try:
-        for k, name in enumerate(names, 1):
-            progress.starting(name)
-            results.append(run_case(name, opts.quick, opts.debug))
-            progress.finished(k, name, results[-1])
+        results = run_all(names, opts.quick, opts.jobs, progress, opts.debug)
     finally:
         progress.close()
     from .report import PLOT_HINT, _pyplot, write
