@@ -1,5 +1,5 @@
-"""``jkrdem validate [--out DIR] [--quick] [--case NAME ...] [--quiet]``: run the physics
-validation cases (registry.py) on the installed engine and write a report into DIR (default
+"""``jkrdem validate [--out DIR] [--quick] [--case NAME ...] [--jobs N] [--quiet]``: run the
+physics validation cases (registry.py) on the installed engine and write a report into DIR (default
 ``validation``): report.html (self-contained), one PNG per case and results.json.
 
 Exit status 0 when every case passes, 1 when any fails; a bad option or an unwritable DIR is a
