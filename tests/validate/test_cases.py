@@ -66,6 +66,7 @@ class _Tags(HTMLParser):
 
 
 def test_report_html_is_self_contained_and_well_formed(report):
+    pytest.importorskip("matplotlib")        # the test extra has it; without it: no figures
     out = report["out"]
     text = (out / "report.html").read_text(encoding="utf-8")
     parser = _Tags()
