@@ -93,10 +93,11 @@ def coarse_graining(quick: bool) -> CaseResult:
     k = np.array([p[0] for p in fine])
     e1, e2 = np.array([p[1] for p in fine]), np.array([p[1] for p in coarse])
     checks = [
-        Check("coarse pair e(v) = original pair e(v)", float(np.max(np.abs(e2 - e1))), 2e-3,
+        Check("coarse pair e(v) = original pair e(v)", float(np.max(np.abs(e2 - e1))), 1e-9,
               "max |e_ℓ=2 − e_ℓ=1|",
-              "each is within 1e-3 of the closed form (the touch and break jumps of velocity "
-              "Verlet), so they may differ by twice that"),
+              "with Δt ∝ ℓ the coarse run is the original run in rescaled units (lengths and "
+              "times × ℓ, masses × ℓ³, forces × ℓ², velocities unchanged), so only round-off "
+              "separates them (measured ~1e-15); any scaling other than w × ℓ breaks this"),
         Check("coarse pair against sqrt(1 − (v_s/v)²)",
               float(np.max(np.abs(e2 - theory.jkr_restitution(k, 1.0)))), 1e-3,
               "max |e_ℓ=2 − e_theory|", "as for the original pair (jkr_general_restitution)"),
