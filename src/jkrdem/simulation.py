@@ -757,13 +757,6 @@ class Simulation:
         raise SimulationError(msg, step=self.step, particle_id=pid)
 
 
-    # -- reports --------------------------------------------------------------------------
-
-
-
-
-
-
     # -- reading results ------------------------------------------------------------------
     def rayleigh_time(self) -> float:
         """Rayleigh time of the smallest particle (docs/spec.md §9)."""

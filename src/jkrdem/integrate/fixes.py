@@ -165,7 +165,7 @@ class NVESphere(Fix):
         round-off of x_ref + u (``initial_integrate_check``); made once per build."""
         if getattr(self, "_ref", None) is not x_ref:
             if x_ref.shape[0]:
-                lo, hi = x_ref.min(axis=0), x_ref.max(axis=0)
+                lo, hi = kernels.column_bounds(x_ref)
                 pad = 1e-12 * np.maximum(np.abs(lo), np.abs(hi)) + 1e-300
                 self._ref_box = (lo - pad, hi + pad)
             else:

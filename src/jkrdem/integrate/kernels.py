@@ -88,6 +88,23 @@ def first_bad(x, v, omega, lo, hi, fixed):
     return first, 2
 
 
+@njit(cache=True)
+def column_bounds(x):
+    """Per-column min and max of an (n, 3) array in one pass: numpy's axis-0 reductions of so
+    narrow an array cost ~25 ns an element (1.5 ms for 20k particles at every list build of a
+    pour); this ~1 ns. Exact, as min and max are; n must be > 0."""
+    lo = x[0].copy()
+    hi = x[0].copy()
+    for i in range(1, x.shape[0]):
+        for d in range(3):
+            value = x[i, d]
+            if value < lo[d]:
+                lo[d] = value
+            elif value > hi[d]:
+                hi[d] = value
+    return lo, hi
+
+
 @njit(cache=True, parallel=True)
 def max_speed(v):
     best = 0.0
