@@ -756,7 +756,6 @@ class Simulation:
                    "inside")
         raise SimulationError(msg, step=self.step, particle_id=pid)
 
-
     # -- reading results ------------------------------------------------------------------
     def rayleigh_time(self) -> float:
         """Rayleigh time of the smallest particle (docs/spec.md §9)."""
