@@ -7,7 +7,7 @@ import pytest
 
 from jkrdem.core.errors import InputError, JkrdemError
 from jkrdem.tools import validate
-from jkrdem.tools.validate import registry, report
+from jkrdem.tools.validate import registry, report, runner
 from jkrdem.tools.validate.result import CaseResult, Check, Panel, Series
 
 
@@ -88,7 +88,14 @@ def test_cli_prints_one_line(tmp_path, capsys):
     assert len(err) == 1 and "unrecognized arguments" in err[0]
 
 
-def test_jobs_one_and_two_give_the_same_report(monkeypatch, tmp_path):
+@pytest.fixture
+def forked(monkeypatch):
+    """Stand-in cases exist only in this process: forked workers see them (they use no
+    OpenMP, so forking this test process is safe for them)."""
+    monkeypatch.setattr(runner, "start_method", lambda: "fork")
+
+
+def test_jobs_one_and_two_give_the_same_report(monkeypatch, tmp_path, forked):
     cases = {"a": (_case(0.0, "a"), 0.1, 0.1), "b": (_case(0.05, "b"), 0.1, 0.1)}
     monkeypatch.setattr(registry, "CASES", cases)
     docs = []
@@ -100,7 +107,7 @@ def test_jobs_one_and_two_give_the_same_report(monkeypatch, tmp_path):
     assert docs[0] == docs[1]
 
 
-def test_a_worker_that_dies_fails_its_cases(monkeypatch, tmp_path):
+def test_a_worker_that_dies_fails_its_cases(monkeypatch, tmp_path, forked):
     import os
 
     def die(quick):
@@ -117,3 +124,21 @@ def test_a_worker_that_dies_fails_its_cases(monkeypatch, tmp_path):
 def test_jobs_must_be_positive():
     with pytest.raises(InputError, match="--jobs must be at least 1"):
         validate.main(["--jobs", "0"])
+
+
+def test_workers_are_spawned_once_this_process_has_started_openmp():
+    """libgomp aborts a forked child that uses OpenMP after its parent did (every case failed
+    so when the whole suite ran before tests/validate): such a process spawns its workers."""
+    import numpy as np
+    from jkrdem.integrate.kernels import max_speed
+    max_speed(np.ones((4, 3)))           # a parallel kernel: numba's OpenMP threads start
+    assert runner.start_method() == "spawn"
+
+
+def test_spawned_workers_run_real_cases(monkeypatch, tmp_path):
+    monkeypatch.setattr(runner, "start_method", lambda: "spawn")
+    out = tmp_path / "spawned"
+    assert validate.main(["--quiet", "--quick", "--jobs", "2", "--out", str(out),
+                          "--case", "hertz_restitution", "--case", "capillary_bridge"]) == 0
+    doc = json.loads((out / "results.json").read_text())
+    assert [c["passed"] for c in doc["cases"]] == [True, True]

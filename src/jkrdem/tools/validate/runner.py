@@ -1,8 +1,9 @@
 """Running the cases: one at a time, or spread over worker processes (``--jobs``), each worker
 running whole families of cases (registry.py) so that the kernels a family compiles and the
 runs it caches are shared. Numba compiles on one core, and from a cold cache compilation is
-most of ``--quick``: two workers on two cores nearly halve it. Workers are forked (POSIX);
-where fork is not available the cases run in this process."""
+most of ``--quick``: two workers on two cores nearly halve it. Workers are forked where that
+is safe and spawned where not (:func:`start_method`); with neither the cases run in this
+process."""
 from __future__ import annotations
 
 import multiprocessing
@@ -71,6 +72,18 @@ def weights(names: list[str], quick: bool, jobs: int) -> dict[str, float]:
             + (BASE_S if n in first else 0.0) for n in names}
 
 
+def start_method() -> str | None:
+    """``fork`` while this process has not started numba's OpenMP threads, else ``spawn``:
+    libgomp aborts a forked child that uses OpenMP once its parent has (validate called after
+    a simulation ran in the same process: a notebook, a test session), and a spawned worker
+    imports the cases afresh (~0.3 s). None: neither exists here."""
+    import numba.np.ufunc.parallel as numba_parallel
+    methods = multiprocessing.get_all_start_methods()
+    if "fork" in methods and not getattr(numba_parallel, "_is_initialized", True):
+        return "fork"
+    return "spawn" if "spawn" in methods else None
+
+
 def _work(names, quick, debug, results):
     for name in names:
         results.put((name, run_case(name, quick, debug)))
@@ -79,7 +92,8 @@ def _work(names, quick, debug, results):
 def run_all(names: list[str], quick: bool, jobs: int, progress, debug: bool = False):
     """The results in ``names`` order; ``progress.finished(name, result)`` as each arrives."""
     groups = plan(names, quick, jobs)
-    if len(groups) == 1 or "fork" not in multiprocessing.get_all_start_methods():
+    method = start_method()
+    if len(groups) == 1 or method is None:
         progress.open()
         out = []
         for name in names:
@@ -87,11 +101,11 @@ def run_all(names: list[str], quick: bool, jobs: int, progress, debug: bool = Fa
             out.append(run_case(name, quick, debug))
             progress.finished(name, out[-1])
         return out
-    ctx = multiprocessing.get_context("fork")
+    ctx = multiprocessing.get_context(method)
     results = ctx.Queue()
     workers = [ctx.Process(target=_work, args=(g, quick, debug, results), daemon=True)
                for g in groups]
-    for w in workers:                 # fork before the progress bar starts its thread
+    for w in workers:                 # start them before the progress bar starts its thread
         w.start()
     progress.open()
     done: dict[str, CaseResult] = {}
