@@ -47,6 +47,7 @@ def main(argv=None) -> int:
     for run in report["runs"]:            # paths relative to this folder, not this machine
         run["log"] = str(Path(run["log"]).relative_to(HERE))
     report["script"] = f"jkrdem/tools/calibrate/templates/{name}.in"
+    report["plot"] = f"{name}_calibration.png"
     (HERE / f"{name}_results.json").write_text(json.dumps(report, indent=1) + "\n")
     shutil.copy(out / "calibration.png", HERE / f"{name}_calibration.png")
     print(describe(report))
