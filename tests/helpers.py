@@ -3,13 +3,12 @@ live in jkrdem.tools.validate.theory, written out independently of the engine's 
 tests and ``jkrdem validate`` compare the code with one set of formulas."""
 from __future__ import annotations
 
-import math
-
-import numpy as np
-
 import jkrdem
 from jkrdem.tools.validate import theory as _theory
 from jkrdem.tools.validate.theory import JKRTheory  # noqa: F401  (the tests import it from here)
+# the set-up of a pair and its force, shared with jkrdem validate's cases (one source of truth)
+from jkrdem.tools.validate.cases._setup import (  # noqa: F401
+    make_sim, normal_force_on_1, place_pair, set_gap)
 
 E, NU, RHO = 1e7, 0.25, 2500.0
 GAMMA = 0.05            # cohesionEnergyDensity (surface energy of one surface)
@@ -19,44 +18,6 @@ W = 2 * GAMMA           # work of adhesion
 def e_star(E1=E, nu1=NU, E2=E, nu2=NU) -> float:
     """E* of docs/spec.md §0, by default for two spheres of the test material."""
     return _theory.e_star(E1, nu1, E2, nu2)
-
-
-def make_sim(model: str, *, e: float = 0.5, mu: float = 0.5, gamma: float | None = GAMMA,
-             boundary=("f", "f", "f"), lo=(-0.05, -0.05, -0.05), hi=(0.05, 0.05, 0.05),
-             skin: float = 2e-4) -> jkrdem.Simulation:
-    sim = jkrdem.Simulation(units="si", quiet=True)
-    sim.create_box(lo, hi, ntypes=1, boundary=boundary)
-    sim.set_property("youngsModulus", "peratomtype", [E])
-    sim.set_property("poissonsRatio", "peratomtype", [NU])
-    sim.set_property("coefficientRestitution", "peratomtypepair", [[e]])
-    sim.set_property("coefficientFriction", "peratomtypepair", [[mu]])
-    if gamma is not None:
-        sim.set_property("cohesionEnergyDensity", "peratomtypepair", [[gamma]])
-    sim.set_pair_model(model)
-    sim.set_neighbor(skin)
-    return sim
-
-
-def place_pair(sim, r1: float, r2: float, gap: float, v_rel: float = 0.0):
-    """Particle 1 at the origin, particle 2 on +x with surface gap ``gap`` (negative = overlap);
-    particle 2 approaches with speed v_rel split so that the total momentum is zero."""
-    m1, m2 = r1 ** 3, r2 ** 3
-    v1 = v_rel * m2 / (m1 + m2)
-    v2 = -v_rel * m1 / (m1 + m2)
-    return sim.add_particles([[0.0, 0.0, 0.0], [r1 + r2 + gap, 0.0, 0.0]], radius=[r1, r2],
-                             density=RHO, v=[[v1, 0, 0], [v2, 0, 0]])
-
-
-def set_gap(sim, r1: float, r2: float, gap: float) -> None:
-    """Move particle 2 (id 2) so the surface gap is ``gap``; particle 1 stays at the origin."""
-    rows = sim.state.index_of([1, 2])
-    sim.state.x[rows[0]] = (0.0, 0.0, 0.0)
-    sim.state.x[rows[1]] = (r1 + r2 + gap, 0.0, 0.0)
-
-
-def normal_force_on_1(sim) -> float:
-    """Normal force of the pair, positive = repulsive (pushes particle 1 towards −x)."""
-    return -float(sim.extract("f")[0, 0])
 
 
 def impact(model: str, v: float, dt: float, *, r: float = 1e-3, e: float = 1.0,

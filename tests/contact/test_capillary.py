@@ -1,7 +1,8 @@
 """``cohesion easo/capillary/viscous`` against its closed forms (docs/physics.md §7).
 
-The formulas are written out here again, independently of the engine (``bridge``, ``f_cap``,
-``viscous``), from the spec. Tolerances: the static forces are one evaluation of the same
+The formulas are written out independently of the engine, from the spec: the bridge volume,
+rupture distance and capillary force in jkrdem.tools.validate.theory (which ``jkrdem
+validate`` uses too), the viscous forces here. Tolerances: the static forces are one evaluation of the same
 closed form in another order of operations, so 1e-10 relative is rounding with a margin of
 10⁴; the energy balance is a time integral of a trajectory sampled every step (trapezoid rule,
 error O(Δt²) of a force that changes by ~10 % over the run: below 1e-4), held to the 1 % the
@@ -19,6 +20,7 @@ import pytest
 import jkrdem
 from helpers import E, NU, RHO, make_sim, normal_force_on_1, place_pair, set_gap
 from jkrdem.contact.cohesion import easo_capillary_viscous as cap
+from jkrdem.tools.validate import theory
 from jkrdem.walls import CylinderWall, PlaneWall
 
 MODEL = "model hertz tangential history cohesion easo/capillary/viscous"
@@ -44,24 +46,12 @@ def wet_sim(**kw):
 
 def bridge(ri, rj, phi=PHI, theta=math.radians(THETA_DEG)):
     """(V, s_rupt) of a pair (rj = 0: a wall)."""
-    if rj == 0.0:
-        v = 0.5 * 4.0 / 3.0 * math.pi * ri ** 3 * phi
-    else:
-        s = ri + rj
-        v = sum(0.5 * 4.0 / 3.0 * math.pi * a ** 3 * phi * (1.0 - math.sqrt(1.0 - b ** 2 / s ** 2))
-                for a, b in ((ri, rj), (rj, ri)))
-    return v, (1.0 + theta / 2.0) * v ** (1.0 / 3.0)
+    v = theory.bridge_volume(ri, rj, phi)
+    return v, theory.rupture_distance(v, theta)
 
 
 def f_cap(s, ri, rj, phi=PHI, theta=math.radians(THETA_DEG), sigma=SIGMA):
-    v, _ = bridge(ri, rj, phi, theta)
-    r2 = ri if rj == 0.0 else max(ri, rj)
-    root = 2.0 * ri if rj == 0.0 else math.sqrt(ri * rj)
-    vs = v / r2 ** 3
-    a = -1.1 * vs ** -0.53
-    b = (-0.148 * math.log(vs) - 0.96) * theta ** 2 - 0.0082 * math.log(vs) + 0.48
-    c = 0.0018 * math.log(vs) + 0.078
-    return -math.pi * sigma * root * (math.exp(a * s / r2 + b) + c)
+    return theory.capillary_force(s, ri, rj, phi, theta, sigma)
 
 
 def viscous(s, r_star, vn, vt, eta=ETA, m=M_RATIO):
