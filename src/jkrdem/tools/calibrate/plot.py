@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 from pathlib import Path
+
+from ...io.atomic import atomic_path
 
 
 def plot(path: Path, report: dict) -> bool:
@@ -34,15 +35,11 @@ def plot(path: Path, report: dict) -> bool:
     fig.suptitle(f"jkrdem calibrate: {source}, {report['search_runs']} search runs + "
                  f"{report['seed_runs']} seed runs ({state})", fontsize=10)
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110, format="png")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return True
 
 

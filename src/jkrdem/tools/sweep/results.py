@@ -6,10 +6,9 @@ import csv
 import io
 import math
 import os
-import tempfile
 from pathlib import Path
 
-from ...io.atomic import atomic_write
+from ...io.atomic import atomic_path, atomic_write
 from .grid import Case
 
 FIXED = ("status", "error", "attempts", "seconds", "log")
@@ -69,14 +68,8 @@ def write_parquet(path: Path, columns: list[str], rows: list[dict]) -> bool:
     for c, values in data.items():      # mixed number/text columns are stored as text
         if len({type(v) for v in values}) > 1:
             data[c] = [str(v) for v in values]
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
+    with atomic_path(path) as tmp:
         pq.write_table(pa.table(data), tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return True
 
 
@@ -116,13 +109,9 @@ def write_plot(path: Path, names: list[str], results: list[str], rows: list[dict
     axes[0, 0].set_title(f"sweep: {len(rows)} runs ({sum(r['status'] == 'ok' for r in rows)} ok;"
                          " red lines: failed runs)", fontsize=10)
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
-    os.close(fd)
     try:
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110, format="png")
     finally:
         plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
     return True
