@@ -3,12 +3,11 @@ live in jkrdem.tools.validate.theory, written out independently of the engine's 
 tests and ``jkrdem validate`` compare the code with one set of formulas."""
 from __future__ import annotations
 
-import jkrdem
 from jkrdem.tools.validate import theory as _theory
 from jkrdem.tools.validate.theory import JKRTheory  # noqa: F401  (the tests import it from here)
 # the set-up of a pair and its force, shared with jkrdem validate's cases (one source of truth)
 from jkrdem.tools.validate.cases._setup import (  # noqa: F401
-    make_sim, normal_force_on_1, place_pair, set_gap)
+    impact, make_sim, normal_force_on_1, place_pair, set_gap)
 
 E, NU, RHO = 1e7, 0.25, 2500.0
 GAMMA = 0.05            # cohesionEnergyDensity (surface energy of one surface)
@@ -18,28 +17,6 @@ W = 2 * GAMMA           # work of adhesion
 def e_star(E1=E, nu1=NU, E2=E, nu2=NU) -> float:
     """E* of docs/spec.md §0, by default for two spheres of the test material."""
     return _theory.e_star(E1, nu1, E2, nu2)
-
-
-def impact(model: str, v: float, dt: float, *, r: float = 1e-3, e: float = 1.0,
-           max_steps: int = 400_000, chunk: int = 1000):
-    """Head-on impact of two equal spheres at relative speed v, started just apart. Runs until
-    the contact has formed and ended (or max_steps). Returns (restitution, steps, contact_ever_ended)."""
-    sim = make_sim(model, e=e)
-    place_pair(sim, r, r, gap=0.5 * v * dt, v_rel=v)
-    sim.add_fix(jkrdem.NVESphere("nve"))
-    sim.dt = dt
-    sim.run(0)
-    steps = 0
-    from jkrdem.contact.history import ACTIVE
-    while steps < max_steps:
-        sim.run(chunk)
-        steps += chunk
-        active = sim.neighbor.n_pairs > 0 and sim.neighbor.hist[:, ACTIVE].any()
-        vx = sim.extract("v")[:, 0]
-        if vx[1] - vx[0] > 0 and not active:      # moving apart, contact over
-            return (vx[1] - vx[0]) / v, steps, True
-    vx = sim.extract("v")[:, 0]
-    return (vx[1] - vx[0]) / v, steps, False
 
 
 def hertz_lines(E: float = 1e7, nu: float = 0.25, e: float = 0.5, mu: float = 0.5) -> str:

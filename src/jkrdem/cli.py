@@ -325,13 +325,18 @@ def _main(argv: list[str] | None) -> int:
         print(f"jkrdem: interrupted{where}", file=sys.stderr)
         return 130
     except Exception as exc:
-        if opts.debug:
-            traceback.print_exc()
-        else:
-            text = " ".join(f"{type(exc).__name__}: {exc}".split())
-            print(f"jkrdem: internal error: {text} (run with --debug for the traceback)",
-                  file=sys.stderr)
-        return 1
+        return _internal_error(exc, opts.debug, "jkrdem")
+
+
+def _internal_error(exc: Exception, debug: bool, who: str) -> int:
+    """An engine bug: its traceback with --debug, else one line; status 1."""
+    if debug:
+        traceback.print_exc()
+    else:
+        text = " ".join(f"{type(exc).__name__}: {exc}".split())
+        print(f"{who}: internal error: {text} (run with --debug for the traceback)",
+              file=sys.stderr)
+    return 1
 
 
 def _tool(name: str, argv: list[str]) -> int:
@@ -350,13 +355,7 @@ def _tool(name: str, argv: list[str]) -> int:
         print(f"jkrdem {name}: interrupted", file=sys.stderr)
         return 130
     except Exception as exc:
-        if "--debug" in argv:
-            traceback.print_exc()
-        else:
-            text = " ".join(f"{type(exc).__name__}: {exc}".split())
-            print(f"jkrdem {name}: internal error: {text} (run with --debug for the traceback)",
-                  file=sys.stderr)
-        return 1
+        return _internal_error(exc, "--debug" in argv, f"jkrdem {name}")
 
 
 if __name__ == "__main__":

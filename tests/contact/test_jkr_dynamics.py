@@ -24,8 +24,8 @@ def test_simplified_jkr_is_conservative(v, dt):
     m_star = 0.5 * RHO * 4 / 3 * math.pi * R1 ** 3
     bound = (8 / 9) * th.Fc * v * dt / (2 * 0.5 * m_star * v ** 2)
     assert bound < 1e-4
-    e, steps, ended = impact("model jkr tangential history", v, dt, max_steps=1_000_000,
-                             chunk=5000)
+    e, ended = impact("model jkr tangential history", v, dt, max_steps=1_000_000,
+                      chunk=5000)
     assert ended
     assert e == pytest.approx(1.0, abs=1e-4)
 
@@ -105,7 +105,7 @@ def test_jkr_general_restitution_curve(factor):
     """e(v) = sqrt(1 − (v_s/v)²) within 0.005. Δt = 2e-8 s resolves δ_c (9e-7 m) in > 500 steps
     at 10 v_s, so the break and touch jumps cost < 1e-3 in e."""
     vs = _sticking_velocity()
-    e, steps, ended = impact("model jkr/general tangential history", factor * vs, 2e-8)
+    e, ended = impact("model jkr/general tangential history", factor * vs, 2e-8)
     assert ended
     assert e == pytest.approx(math.sqrt(1 - 1 / factor ** 2), abs=5e-3)
 
@@ -114,8 +114,8 @@ def test_jkr_general_sticks_below_sticking_velocity():
     """At 0.8 v_s the rebound energy cannot pay for the neck: after 3 ms (several contact
     times) the pair is still in contact, and never separated."""
     vs = _sticking_velocity()
-    e, steps, ended = impact("model jkr/general tangential history", 0.8 * vs, 5e-8,
-                             max_steps=60_000, chunk=2000)
+    e, ended = impact("model jkr/general tangential history", 0.8 * vs, 5e-8,
+                      max_steps=60_000, chunk=2000)
     assert not ended
 
 
