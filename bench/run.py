@@ -6,6 +6,7 @@
     python bench/run.py --suite mesh --threads 1   # 100k bed: 10k-triangle mesh box vs 5 planes
     python bench/run.py --suite issue10            # intruder, psd, pour, small, drum (each below)
     python bench/run.py --suite psd --pairs 1 --threads 1 --steps 200   # a quick look
+    python bench/run.py --suite mpi --models jkr --sizes 10k  # 2 MPI ranks vs 1 and vs LAMMPS
 
 Suites intruder and psd run jkrdem against LAMMPS with ``neighbor multi`` (size collections,
 the comparison that counts) and with ``neighbor bin``, and jkrdem on the monodisperse bed of the
@@ -141,6 +142,49 @@ def beds(args, results):
                       f"(min {summary['ratio_min']:.2f}, max {summary['ratio_max']:.2f}); peak RSS "
                       f"jkrdem {summary['jkrdem_rss_mb']:.0f} MB, LAMMPS {summary['lammps_rss_mb']:.0f}"
                       " MB per rank", flush=True)
+
+
+def run_jkrdem_ranks(data: str, model: str, steps: int, ranks: int, processors: str) -> dict:
+    """jkrdem on ``ranks`` MPI ranks (one thread each), from the mpich wheel's mpiexec."""
+    mpiexec = Path(sys.executable).parent / "mpiexec"
+    cmd = [str(mpiexec), "-n", str(ranks), sys.executable, str(HERE / "run_jkrdem.py"),
+           "--model", model, "--steps", str(steps), "--threads", "1", "--data", data,
+           "--processors", processors]
+    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    out = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    if out.returncode != 0:
+        raise RuntimeError(f"jkrdem on {ranks} ranks failed:\n{out.stderr[-3000:]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def mpi(args, results):
+    """jkrdem on 2 MPI ranks against 1 rank and against LAMMPS on 2 ranks (one thread each),
+    A B C A B C ... on the beds of --sizes."""
+    for model in args.models:
+        for size in args.sizes:
+            data = str(DATA_DIR / SIZES[size])
+            warm_up(model, data)
+            rows = []
+            for k in range(args.pairs):
+                one = run_jkrdem(data, model, args.steps or 2000, 1)
+                two = run_jkrdem_ranks(data, model, args.steps or 2000, 2, "2 1 1")
+                lmp = run_lammps(data, model, args.steps or 2000, 2)
+                rows.append({"one": one, "two": two, "lammps2": lmp,
+                             "speedup": two["pps"] / one["pps"],
+                             "vs_lammps": two["pps"] / lmp["pps"]})
+                print(f"  {model}-bed {size} pair {k + 1}: 1 rank {one['pps']:.3g}, 2 ranks "
+                      f"{two['pps']:.3g} ({rows[-1]['speedup']:.2f}x), LAMMPS 2 ranks "
+                      f"{lmp['pps']:.3g} (ratio {rows[-1]['vs_lammps']:.2f})", flush=True)
+            summary = {"workload": f"{model}-bed", "size": size, "pairs": rows,
+                       **{f"{key}_{stat}": f([r[key] for r in rows]) for key in
+                          ("speedup", "vs_lammps") for stat, f in
+                          (("min", min), ("median", statistics.median), ("max", max))}}
+            results["mpi"].append(summary)
+            print(f"{model}-bed {size}: 2 ranks / 1 rank median {summary['speedup_median']:.2f} "
+                  f"({summary['speedup_min']:.2f}-{summary['speedup_max']:.2f}); vs LAMMPS 2 ranks "
+                  f"{summary['vs_lammps_median']:.2f} ({summary['vs_lammps_min']:.2f}-"
+                  f"{summary['vs_lammps_max']:.2f})", flush=True)
 
 
 def pour(args, results):
@@ -352,7 +396,7 @@ def main(argv=None) -> dict:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--suite", default="standard", help="standard = startup + beds",
                    choices=("standard", "beds", "pour", "scaling", "startup", "mesh", "all",
-                            "intruder", "psd", "small", "drum", "issue10"))
+                            "intruder", "psd", "small", "drum", "issue10", "mpi"))
     p.add_argument("--models", nargs="+", default=["jkr", "hertz"])
     p.add_argument("--sizes", nargs="+", default=["10k", "100k"], choices=list(SIZES))
     p.add_argument("--threads", nargs="+", type=int, default=[1, 2])
@@ -383,7 +427,7 @@ def main(argv=None) -> dict:
     make_data.main(["--only", "jkr-bed-10k", *(f for name in suites for f in needs.get(name, ()))])
     results = {"machine": machine(), "args": {k: str(v) for k, v in vars(args).items()},
                "beds": [], "pour": [], "scaling": [], "mesh": [], "intruder": [], "psd": [],
-               "small": [], "drum": []}
+               "small": [], "drum": [], "mpi": []}
     burner = Burner(args.load) if args.load else None
     try:
         for name in suites:

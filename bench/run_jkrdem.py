@@ -36,6 +36,7 @@ def main() -> None:
     p.add_argument("--steps", type=int, default=2000)
     p.add_argument("--threads", type=int)
     p.add_argument("--spawned", type=float, help="time.time() when the parent started us")
+    p.add_argument("--processors", help="'Px Py Pz' of an MPI run (default: jkrdem's choice)")
     a = p.parse_args()
     if a.workload:
         sim = build_workload(a.workload, threads=a.threads, neighbor=a.neighbor)
@@ -47,6 +48,8 @@ def main() -> None:
         else:
             data = a.data
         sim = build(data, a.model, threads=a.threads)
+    if a.processors:
+        sim.command(f"processors {a.processors}")
     rss_before = peak_rss_mb()
     sim.run(0)
     first_step = time.time()
@@ -69,7 +72,8 @@ def main() -> None:
         out["flow"] = {"ke": float(0.5 * (sim.state.mass * (v * v).sum(1)).sum()),
                        "mean_vx": float(v[:, 0].mean()), "mean_vz": float(v[:, 2].mean()),
                        "drum_force": [float(c) for c in sim.fixes["drum"].compute_vector(sim)]}
-    print(json.dumps(out))
+    if sim.writes_output:           # rank 0 of an MPI run
+        print(json.dumps(out))
 
 
 if __name__ == "__main__":

@@ -22,12 +22,14 @@ from __future__ import annotations
 import os
 import re
 import sys
+import time
 import traceback
 from dataclasses import dataclass, field
 
 USAGE = """\
-usage: jkrdem run IN_FILE [-var NAME VALUE ...] [--threads N] [--quiet] [--debug] [--log FILE|none]
-                  [--allow-write DIR ...]
+usage: jkrdem run IN_FILE [-var NAME VALUE ...] [--threads N] [--np N] [--quiet] [--debug]
+                  [--log FILE|none] [--allow-write DIR ...]
+       mpiexec -n N jkrdem run IN_FILE [options]   (N MPI ranks; docs/parallel.md)
        jkrdem check IN_FILE [-var NAME VALUE ...] [--debug]
        jkrdem -in IN_FILE [options]     (LAMMPS style, the same as 'run')
        jkrdem validate|sweep|calibrate ...   (each has its own --help)
@@ -49,7 +51,9 @@ commands:
 options:
   -var NAME V1 [V2 ...]  define NAME as an index variable (-v too); the script's own
                          definitions of NAME are ignored
-  --threads N            use N threads (default: what the machine has free)
+  --threads N            use N threads (per MPI rank; default: what the machine has free)
+  --np N                 run on N MPI ranks: starts mpiexec -n N (from the 'mpi' extra,
+                         pip install 'jkrdem[mpi]') on this same command line
   --quiet                no screen output, no progress bar (-screen none too)
   --debug                show the traceback of an error
   --log FILE|none        the log file (-log too); 'none' writes none
@@ -71,6 +75,7 @@ class Options:
     script: str | None = None
     variables: dict[str, list[str]] = field(default_factory=dict)
     threads: int | None = None
+    ranks: int | None = None             # --np N
     quiet: bool = False
     debug: bool = False
     log: str | None = "log.jkrdem"
@@ -124,6 +129,12 @@ def parse_args(argv: list[str]) -> Options:
                 raise UsageError(f"--threads needs a positive integer, got '{text}'") from None
             if opts.threads < 1:
                 raise UsageError(f"--threads needs a positive integer, got '{text}'")
+            i += 1 if "=" in a else 2
+        elif a == "--np" or a.startswith("--np="):
+            text = a.split("=", 1)[1] if "=" in a else value(i, "a number of MPI ranks")
+            if not text.isdigit() or int(text) < 1:
+                raise UsageError(f"--np needs a positive integer, got '{text}'")
+            opts.ranks = int(text)
             i += 1 if "=" in a else 2
         elif a in ("--quiet", "-q"):
             opts.quiet = True
@@ -226,7 +237,7 @@ def _run(opts: Options, session: _Session) -> int:
     if opts.echo is not None:
         runner.echo_screen = opts.echo in ("screen", "both")
         runner.echo_log = opts.echo in ("log", "both")
-    if opts.log not in (None, "none"):
+    if opts.log not in (None, "none") and sim.writes_output:
         sim.log_stream = _open_log(opts, sim)
     try:
         runner.run_file(opts.script)
@@ -307,6 +318,10 @@ def _main(argv: list[str] | None) -> int:
         from . import __version__
         print(f"jkrdem {__version__}")
         return 0
+    if opts.ranks is not None and opts.ranks > 1:
+        from .domain import launched_ranks
+        if launched_ranks() <= 1:
+            return _launch_ranks(opts.ranks, argv)
     session = _Session()
     try:
         from .core.errors import JkrdemError
@@ -315,7 +330,9 @@ def _main(argv: list[str] | None) -> int:
         except JkrdemError as err:
             if opts.debug:
                 traceback.print_exc()
-            print(_one_line(err), file=sys.stderr)
+            if _speaks(session, err):
+                print(_one_line(err), file=sys.stderr)
+            _end_ranks(session, 2)
             return 2
     except BrokenPipeError:
         raise
@@ -325,7 +342,64 @@ def _main(argv: list[str] | None) -> int:
         print(f"jkrdem: interrupted{where}", file=sys.stderr)
         return 130
     except Exception as exc:
-        return _internal_error(exc, opts.debug, "jkrdem")
+        status = _internal_error(exc, opts.debug, "jkrdem")
+        _end_ranks(session, status)
+        return status
+
+
+def _launch_ranks(ranks: int, argv: list[str]) -> int:
+    """``jkrdem run --np N ...``: the same command line under ``mpiexec -n N``; the mpiexec
+    next to this Python first (the mpich wheel of the 'mpi' extra puts it there)."""
+    import importlib.util
+    import shutil
+    import subprocess
+    from .domain.comm import EXTRA_HINT
+    here = os.path.dirname(sys.executable)
+    mpiexec = next((p for p in (os.path.join(here, "mpiexec"), shutil.which("mpiexec"))
+                    if p and os.access(p, os.X_OK)), None)
+    if mpiexec is None or importlib.util.find_spec("mpi4py") is None:
+        missing = "mpiexec" if mpiexec is None else "mpi4py"
+        print(f"jkrdem: --np {ranks} needs MPI, but {missing} was not found: {EXTRA_HINT}",
+              file=sys.stderr)
+        return 2
+    rest, skip = [], False
+    for k, word in enumerate(argv):
+        if skip:
+            skip = False
+        elif word == "--np":
+            skip = True
+        elif not word.startswith("--np="):
+            rest.append(word)
+    try:
+        return subprocess.call([mpiexec, "-n", str(ranks), sys.executable, "-m", "jkrdem",
+                                *rest])
+    except KeyboardInterrupt:
+        print("jkrdem: interrupted", file=sys.stderr)
+        return 130
+
+
+def _speaks(session: _Session, err) -> bool:
+    """Over MPI a script mistake stops every rank at the same line: rank 0 says it. Another
+    rank waits a moment first, and says it only if rank 0 did not end the run meanwhile (a
+    mistake only that rank met, or a particle of its own leaving the box)."""
+    sim = session.sim
+    if sim is None or sim.writes_output:
+        return True
+    from .core.errors import InputError
+    if isinstance(err, InputError):
+        time.sleep(1.0)
+    return True
+
+
+def _end_ranks(session: _Session, status: int) -> None:
+    """Over MPI, an error on one rank ends them all (as LAMMPS' error->one): the others may be
+    waiting for it in a collective."""
+    sim = session.sim
+    comm = getattr(sim, "comm", None)
+    if comm is not None:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        comm.Abort(status)
 
 
 def _internal_error(exc: Exception, debug: bool, who: str) -> int:

@@ -17,9 +17,16 @@ from .integrate import kernels
 def run_summary(sim, steps: int, seconds: float) -> None:
     """What LAMMPS prints after a run (loop time, neighbour builds), plus the contacts."""
     n = sim.state.n
-    sim.log(f"Loop time of {seconds:.4g} s on {numba.get_num_threads()} thread(s) for "
-             f"{steps} steps with {n} particles ({n * steps / max(seconds, 1e-12):.3g} "
-             "particle-steps/s)")
+    threads = numba.get_num_threads()
+    domain = getattr(sim, "domain", None)
+    on = (f"{domain.size} ranks x {threads} thread(s)" if domain is not None
+          else f"{threads} thread(s)")
+    sim.log(f"Loop time of {seconds:.4g} s on {on} for {steps} steps with {n} particles "
+            f"({n * steps / max(seconds, 1e-12):.3g} particle-steps/s)")
+    if domain is not None:
+        sim.log(f"Decomposition: {domain.grid.describe()} grid of subdomains; {domain.builds} "
+                f"exchanges, {domain.migrated} particles migrated, {domain.ghost_count} ghosts "
+                "on rank 0 at the last")
     walls = sum(f.contact_count(sim) for f in sim.fixes.values()
                 if callable(getattr(f, "contact_count", None)))
     if n and sim.pair is not None:

@@ -96,6 +96,14 @@ class Simulation:
         self.threads_now = 1         # numba threads of the running step (read once per change)
         self.write_policy = None     # where outputs may go (io/confine.py; the CLI confines)
         self._script = None          # the script front end of command()/file() (script/runner)
+        # MPI ranks (``mpiexec -n N``): None on one process; the decomposition made at a run
+        from .domain import world
+        self.comm = world()
+        self.domain = None
+        self.processors: tuple = (None, None, None)      # ``processors Px Py Pz`` (None: *)
+        self.processor_cuts: dict = {}       # ``balance``: axis -> cuts (fractions of the box)
+        if self.comm is not None and self.comm.Get_rank() != 0:
+            self.quiet = True            # rank 0 speaks for all
 
     # -- messages -------------------------------------------------------------------------
     def log(self, text: str) -> None:
@@ -480,8 +488,7 @@ class Simulation:
                 for out in list(self.outputs.values()):
                     out.check(self)      # unknown c_ID / v_name in thermo or dumps, no writing
                 return
-            for out in list(self.outputs.values()):
-                out.start_run(self)
+            self._start_outputs()
             start = time.perf_counter()
             self._run_end = self.step + steps
             if steps:
@@ -500,18 +507,36 @@ class Simulation:
                     script.finish_run(steps, time.perf_counter() - start)
                 self.bad_hint = None
                 self._check_state()      # the last kick has not been checked by a drift
+            if self.domain is not None:
+                self._make_pending_kick()
+                self.domain.end_run(self)    # every rank holds every particle again
+            if steps:
                 report.end_of_run_checks(self)
                 for fix in list(self.fixes.values()):
                     fix.end_of_run(self)
-            for out in list(self.outputs.values()):
+            for out in list(self.outputs.values()) if self.writes_output else ():
                 out.end_run(self)
             if steps:
                 report.run_summary(self, steps, time.perf_counter() - start)
-            self._resume = ResumePoint.now(self)
+            self._resume = ResumePoint.now(self) if self.domain is None else None
         finally:
             self._make_pending_kick()       # an interrupted run leaves a consistent state
             self._run_end = 0
             numba.set_num_threads(previous)
+
+    @property
+    def writes_output(self) -> bool:
+        """Whether this process writes files and the screen: rank 0 of several, or the one."""
+        return self.comm is None or self.comm.Get_rank() == 0
+
+    def _start_outputs(self) -> None:
+        if self.domain is None:
+            for out in list(self.outputs.values()):
+                out.start_run(self)
+            return
+        with self.domain.gathered_on_root(self) as root:
+            for out in list(self.outputs.values()) if root else ():
+                out.start_run(self)
 
     def _make_pending_kick(self) -> None:
         if self.kick_pending:
@@ -598,9 +623,15 @@ class Simulation:
             self._check_fits_box(s.radius)
             self._check_image_range()
         self._particles_changed()
+        if self.comm is not None and not self.check_mode:
+            self._distribute()
         # nothing changed since the last step (or the restart file): go on from its forces,
         # so that ``run N; run N`` equals ``run 2N`` bit for bit
-        if self._resume is None or not self._resume.holds(self):
+        if self.domain is not None:
+            self.domain.rebuild(self, drop_lost=True)
+            self._warn_deep_overlaps()
+            self._compute_forces(update=False)
+        elif self._resume is None or not self._resume.holds(self):
             self.neighbor.build(self.state, self.box, self.threads_now, drop_lost=True)
             self._warn_deep_overlaps()
             self._compute_forces(update=False)
@@ -612,6 +643,52 @@ class Simulation:
             self.warn(text)
         for name in self.materials.unused():
             self.warn(f"material property '{name}' is defined but no model uses it")
+
+    def _distribute(self) -> None:
+        """A run over MPI ranks starts: each rank keeps the particles of its brick."""
+        from .domain.domain import Domain
+        if self.domain is None or self.domain.processors != self.processors:
+            self.domain = Domain(self.comm, self.processors)
+        self.neighbor.relative = False     # the displacement bound is reduced as a maximum
+        self.domain.start_run(self)
+        self._layout_seen = self.state.layout_version
+
+    def balance(self, axes: str, thresh: float = 1.0, uniform: bool = False) -> None:
+        """``balance``: move the cuts between MPI subdomains along ``axes`` so that each slab
+        holds the same number of particles (``uniform``: equal slabs again); nothing when the
+        imbalance (largest count / mean) is already within ``thresh``. Every rank holds every
+        particle between runs, so each computes the same cuts."""
+        if self.comm is None:
+            self.warn("balance has no effect on one process")
+            return
+        from .domain.grid import Grid, choose_shape
+        box = self.box
+        if box is None:
+            raise InputError("balance needs the box", command="balance")
+        shape = choose_shape(self.comm.Get_size(), box.length, self.processors)
+        cuts = dict(self.processor_cuts)
+        x = self.state.x
+        before = Grid(shape, box.lo, box.hi, box.periodic,
+                      [cuts.get(a, np.linspace(0, 1, p + 1)) for a, p in enumerate(shape)])
+        imbalance = _imbalance(before.owner(x), before.size) if self.state.n else 1.0
+        if not uniform and imbalance <= thresh:
+            self.log(f"balance: imbalance {imbalance:.3f} within {thresh:g}; cuts kept")
+            return
+        for ax in ("xyz".index(c) for c in axes):
+            if uniform or self.state.n == 0:
+                cuts.pop(ax, None)
+                continue
+            frac = (x[:, ax] - box.lo[ax]) / box.length[ax]
+            if box.periodic[ax]:
+                frac = frac - np.floor(frac)
+            inner = np.quantile(frac, np.arange(1, shape[ax]) / shape[ax])
+            cuts[ax] = np.concatenate([[0.0], inner, [1.0]])
+        self.processor_cuts = cuts
+        after = Grid(shape, box.lo, box.hi, box.periodic,
+                     [cuts.get(a, np.linspace(0, 1, p + 1)) for a, p in enumerate(shape)])
+        now = _imbalance(after.owner(x), after.size) if self.state.n else 1.0
+        self.log(f"balance: imbalance {imbalance:.3f} -> {now:.3f} (largest subdomain count / "
+                 f"mean) on the {after.describe()} grid")
 
     def _warn_deep_overlaps(self) -> None:
         """One warning when particles start far inside each other (or at one point): the run
@@ -641,7 +718,9 @@ class Simulation:
 
     def _compute_forces(self, update: bool) -> None:
         s = self.state
-        if self.pair is not None and s.n:
+        if self.domain is not None and self.pair is not None:
+            self.pair.compute(self, update, self.domain.view)
+        elif self.pair is not None and s.n:
             self.pair.compute(self, update)
         else:
             s.f[:] = 0.0
@@ -691,11 +770,21 @@ class Simulation:
         self.moved_hint = self.bad_hint = None
         for hook in self._hooks("initial_integrate"):
             hook(self)
+        domain = self.domain
         for hook in self._hooks("pre_exchange"):
-            hook(self)
+            if domain is not None and hook.__self__.needs_all_particles(self):
+                with domain.replicated(self):
+                    hook(self)
+            else:
+                hook(self)
         if self.state.layout_version != self._layout_seen:
             self._particles_changed()
-        if self.neighbor.needs_rebuild(self.state, self.moved_hint):
+        if domain is not None:
+            if domain.needs_rebuild(self):
+                domain.rebuild(self)
+            else:
+                domain.forward()
+        elif self.neighbor.needs_rebuild(self.state, self.moved_hint):
             try:
                 self.neighbor.build(self.state, self.box, self.threads_now)
             except SimulationError as exc:
@@ -724,9 +813,14 @@ class Simulation:
         self._check_state()
         if self.step >= self._output_step():
             self._next_output = None
-            for out in self.outputs.values():
-                if self.step % out.every == 0:
+            due = [out for out in self.outputs.values() if self.step % out.every == 0]
+            if domain is None:
+                for out in due:
                     out.write(self)
+            elif due:
+                with domain.gathered_on_root(self) as root:
+                    for out in due if root else ():
+                        out.write(self)
 
     def _output_step(self) -> int:
         """The next step at which some dump or thermo output writes."""
@@ -796,3 +890,8 @@ class Simulation:
         total = int(per.sum() // 2)
         return {"contacts": total, "coordination": float(per.mean()) if s.n else 0.0,
                 "neck_contacts": int(neck), "per_particle": per}
+
+
+def _imbalance(owner: np.ndarray, ranks: int) -> float:
+    counts = np.bincount(owner, minlength=ranks)
+    return float(counts.max() / max(counts.mean(), 1e-300))

@@ -72,7 +72,8 @@ def test_compatibility_commands_note_once():
         "always available)",
         "note: 'comm_modify' has no effect in jkrdem (single process; ghost velocities are "
         "always available)",
-        "note: 'processors' has no effect in jkrdem (single process)",
+        "note: 'processors' has no effect on one process (it sets the grid of subdomains of an "
+        "mpiexec -n N run)",
     ]
 
 

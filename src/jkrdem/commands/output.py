@@ -243,7 +243,7 @@ def cmd_write_dump(runner, args):
     modify_dump(dump, mods)
     sim = runner.sim
     dump.check(sim)
-    if sim.check_mode:
+    if sim.check_mode or not sim.writes_output:
         return
     dump.write(sim)
     dump.close()

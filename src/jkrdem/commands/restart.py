@@ -8,8 +8,8 @@ from .args import expect, integer
 def cmd_write_restart(runner, args):
     expect(args, 1, "write_restart file")
     from ..io.restart import write_restart
-    if runner.sim.check_mode:
-        return
+    if runner.sim.check_mode or not runner.sim.writes_output:
+        return          # over MPI every rank holds every particle between runs: rank 0 writes
     write_restart(runner.sim, args[0])
 
 

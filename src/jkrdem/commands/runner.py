@@ -14,6 +14,7 @@ COMMANDS = {
     "communicate": setup.cmd_communicate,
     "comm_modify": setup.cmd_comm_modify,
     "processors": setup.cmd_processors,
+    "balance": setup.cmd_balance,
     "neigh_modify": setup.cmd_neigh_modify,
     "boundary": setup.cmd_boundary,
     "region": setup.cmd_region,

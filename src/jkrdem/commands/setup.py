@@ -112,7 +112,51 @@ def cmd_processors(runner, args):
                              token=a)
     if args[3:]:
         choice(args[3], ("grid", "map", "part", "file", "numa_nodes"), "processors keyword")
-    runner.note("processors", "note: 'processors' has no effect in jkrdem (single process)")
+    sim = runner.sim
+    sim.processors = tuple(None if a == "*" else int(a) for a in args[:3])
+    if args[3:]:
+        runner.note("processors " + args[3], f"note: processors keyword '{args[3]}' has no "
+                    "effect in jkrdem (the grid is always the Px x Py x Pz bricks)")
+    if sim.comm is None:
+        runner.note("processors", "note: 'processors' has no effect on one process (it sets "
+                    "the grid of subdomains of an mpiexec -n N run)")
+    else:
+        from ..domain.grid import choose_shape
+        box = sim.box
+        choose_shape(sim.comm.Get_size(), box.length if box is not None else (1, 1, 1),
+                     sim.processors)        # a count that does not divide the ranks fails here
+
+
+def cmd_balance(runner, args):
+    """``balance thresh shift dims Niter stopthresh`` or ``balance thresh x|y|z uniform``:
+    the cuts between subdomains along ``dims`` move to where each slab holds the same number
+    of particles (exact quantiles: the particles are all known between runs, so one pass
+    does what LAMMPS' iterations approach); ``uniform`` puts them back."""
+    expect(args, (3, None), "balance thresh shift dims Niter stopthresh | balance thresh "
+                            "x|y|z uniform")
+    thresh = number(args[0], "balance threshold")
+    if thresh < 1.0:
+        raise InputError(f"balance threshold must be >= 1.0, got {args[0]}", token=args[0])
+    style = choice(args[1], ("shift", "x", "y", "z", "rcb"), "balance style")
+    if style == "rcb":
+        raise InputError("balance rcb is not available in jkrdem: the subdomains are bricks "
+                         "of a Px x Py x Pz grid; use balance thresh shift xyz 10 1.1",
+                         token="rcb")
+    if style == "shift":
+        expect(args, 5, "balance thresh shift dims Niter stopthresh")
+        dims = args[2]
+        if not dims or any(c not in "xyz" for c in dims) or len(set(dims)) != len(dims):
+            raise InputError(f"balance shift: dims must be letters of xyz, got '{dims}'",
+                             token=dims)
+        integer(args[3], "balance Niter")
+        number(args[4], "balance stopthresh")
+        runner.sim.balance(dims, thresh)
+    else:
+        expect(args, 3, f"balance thresh {style} uniform")
+        if args[2] != "uniform":
+            raise InputError(f"balance {style}: only 'uniform' is supported (or use shift)",
+                             token=args[2])
+        runner.sim.balance(style, thresh, uniform=True)
 
 
 def cmd_neigh_modify(runner, args):

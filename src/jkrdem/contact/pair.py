@@ -88,9 +88,10 @@ class PairInteraction:
                                                  nl.start, nl.j, nl.image, nl.shifts, nl.hist,
                                                  self.coef, sim.dt))]
 
-    def compute(self, sim, update: bool) -> None:
-        """Overwrite f and torque with the contact forces and torques."""
-        s = sim.state
+    def compute(self, sim, update: bool, state=None) -> None:
+        """Overwrite f and torque with the contact forces and torques; ``state``: the rows
+        the list was built over, when not ``sim.state`` (owned and ghost rows over MPI)."""
+        s = sim.state if state is None else state
         nl = sim.neighbor
         create = update and self.bonds_may_form(sim)
         chunks = max(1, min(sim.threads_now, s.n // 64 + 1))

@@ -86,6 +86,10 @@ class ParticleState:
     def field_names(self) -> list[str]:
         return list(self._fields)
 
+    def field_spec(self, name: str) -> tuple[tuple[int, ...], type]:
+        """(trailing shape, dtype) of a per-atom array."""
+        return self._fields[name]
+
     def _refresh_views(self) -> None:
         # core fields as plain attributes (views of the first n rows): the step loop reads them
         # several times per step, so they must cost no more than an attribute lookup
@@ -143,6 +147,42 @@ class ParticleState:
         self.update_mass(s)
         self._next_id = max(self._next_id, int(ids.max()) + 1)
         return ids
+
+    def rows_of(self, rows) -> dict[str, np.ndarray]:
+        """Every per-atom array (registered fields too) at ``rows``: all a particle takes along
+        when it moves to another MPI rank."""
+        return {name: self._arrays[name][: self.n][rows] for name in self._fields}
+
+    def append_rows(self, data: dict[str, np.ndarray]) -> None:
+        """Append particles given as :meth:`rows_of` gives them (ids kept; fields the data
+        lacks start at zero)."""
+        k = int(np.asarray(data["id"]).shape[0])
+        if k == 0:
+            return
+        self.reserve(self.n + k)
+        s = slice(self.n, self.n + k)
+        for name in self._fields:
+            self._arrays[name][s] = data[name] if name in data else 0
+        self.n += k
+        self._refresh_views()
+        self.layout_version += 1
+        self._next_id = max(self._next_id, int(np.max(data["id"])) + 1)
+
+    def with_extra_rows(self, extra: int, names) -> dict[str, np.ndarray]:
+        """Views of the core arrays ``names`` over the first n + ``extra`` rows: the rows past
+        n hold ghost copies of other ranks' particles (``domain/``), overwritten by any
+        append and never part of ``n``."""
+        self.reserve(self.n + extra)
+        return {name: self._arrays[name][: self.n + extra] for name in names}
+
+    @property
+    def next_id(self) -> int:
+        """The id the next added particle gets."""
+        return self._next_id
+
+    @next_id.setter
+    def next_id(self, value: int) -> None:
+        self._next_id = int(value)
 
     def update_mass(self, where=slice(None)) -> None:
         """mass = density * volume of the sphere (after radius or density changed)."""

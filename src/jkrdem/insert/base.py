@@ -153,6 +153,9 @@ class InsertFix(Fix):
             return None
         return self._next - 1 if self._next is not None and self._next > 0 else _NEVER
 
+    def needs_all_particles(self, sim) -> bool:
+        return self._next == sim.step + 1
+
     def pre_exchange(self, sim) -> None:
         step = sim.step + 1
         if self._next is None or self._next != step:

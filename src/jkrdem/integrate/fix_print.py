@@ -23,7 +23,7 @@ class LineFile:
         self.opened = False
 
     def write(self, sim, text: str) -> None:
-        if sim.check_mode or (self.opened and not text):
+        if sim.check_mode or (self.opened and not text) or not sim.writes_output:
             return
         policy_of(sim).prepare(self.path, self.what)
         data = (text if self.opened else self.header + text).encode("utf-8")

@@ -78,6 +78,11 @@ class Fix:
     def end_of_run(self, sim) -> None:
         """After the last step of a run (summaries)."""
 
+    def needs_all_particles(self, sim) -> bool:
+        """Whether this step's ``pre_exchange`` must see every particle, not only this MPI
+        rank's (insertion: the same seed places the same particles on any rank count)."""
+        return False
+
     def idle_in(self, hook: str, sim) -> bool:
         """True when this fix's ``hook`` does nothing in the steps of this run (another fix
         or the step plan does its work): the step loop then leaves it out. Asked when the

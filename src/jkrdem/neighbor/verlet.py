@@ -10,6 +10,7 @@ from ..core.box import Box
 from ..core.errors import InputError, SimulationError
 from ..core.state import ParticleState
 from . import carry, cells
+from . import owned as owned_rows
 from .collections import CollectionSpec, Grids, adapt_cell_factors, make_grids
 
 SORT_EVERY = 1000        # steps between spatial sorts of the particles (LAMMPS atom_modify sort)
@@ -130,15 +131,24 @@ class NeighborList:
                                              self.relative))
 
     def build(self, state: ParticleState, box: Box, threads: int | None = None,
-              drop_lost: bool = False) -> None:
+              drop_lost: bool = False, *, carried=None, owned: int | None = None) -> None:
         """Wrap, sort spatially when due, rebuild the list and carry the history over.
         ``threads``: numba's thread count now (asking numba costs ~15 µs). A contact the new
         list lacks stops the run (a pair moved beyond the list's reach within one rebuild
         interval), unless ``drop_lost``: at a run's set-up, where particles moved since the
-        last list (``set``, ``displace_atoms``, a script's own moves) end their contacts."""
+        last list (``set``, ``displace_atoms``, a script's own moves) end their contacts.
+
+        Across MPI ranks (``domain/``): ``state`` is the owned rows followed by ghosts,
+        ``owned`` the number of owned rows (pairs of two ghosts are left out, the rows are not
+        sorted here) and ``carried`` the contacts to carry, as :meth:`contacts_by_id` gives them
+        (this rank's and those that came with particles from other ranks)."""
         n = state.n
-        rows_kept = self._layout_built == state.layout_version and self.n_pairs > 0
-        old = (self.start, self.j, self.hist) if rows_kept else self._collect_by_saved_ids()
+        rows_kept = (carried is None and self._layout_built == state.layout_version
+                     and self.n_pairs > 0)
+        if carried is not None:
+            old = carried
+        else:
+            old = (self.start, self.j, self.hist) if rows_kept else self._collect_by_saved_ids()
         periodic = box.periodic
         any_periodic = bool(periodic.any())
         if any_periodic:
@@ -151,7 +161,7 @@ class NeighborList:
             self._check_periodic_size(box, periodic, 2.0 * rmax + extra)
         grids = make_grids(self.collections, state.radius, state.type, box.lo, length, extra,
                            self._cell_factor, self.grids)
-        if self.sort_every > 0 and (self._steps_since_sort < 0
+        if owned is None and self.sort_every > 0 and (self._steps_since_sort < 0
                                     or self._steps_since_sort >= self.sort_every):
             if rows_kept:       # the rows are about to move: name the contacts by ids
                 old, rows_kept = self._collect_by_saved_ids(), False
@@ -163,6 +173,9 @@ class NeighborList:
             state.x, state.radius, grids, periodic, length, extra,
             _CHUNKS_PER_THREAD * threads if threads > 1 else 1, per_row, threads,
             self.start if rows_kept else None)
+        if owned is not None:
+            self.start, self.j, self.image = owned_rows.drop_ghost_pairs(
+                self.start, self.j, self.image, owned)
         self.grids = grids
         self._cell_factor = adapt_cell_factors(
             self._cell_factor if self._cell_factor.shape[0] == grids.count
@@ -230,6 +243,11 @@ class NeighborList:
         state.permute(order)
         grids.coll = grids.coll[order]
         self._steps_since_sort = 0
+
+    def contacts_by_id(self):
+        """The active contacts and intact bonds as (sorted pair keys, history rows, whether the
+        lower id owns the row): what a rebuild carries, and what ranks exchange."""
+        return self._collect_by_saved_ids()
 
     def _collect_by_saved_ids(self):
         """Active contacts of the current list, named by the ids saved at its build (rows may

@@ -360,6 +360,8 @@ def _cmd_print(runner: ScriptRunner, args, location):
         if runner.check:
             policy.check(path, "print file")
             return
+        if not runner.sim.writes_output:
+            return
         policy.prepare(path, "print file")
         data = (text + "\n").encode("utf-8")
         try:

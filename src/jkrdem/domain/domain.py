@@ -1,0 +1,289 @@
+"""Spatial decomposition over MPI ranks, as LAMMPS does it, on mpi4py.
+
+Between runs every rank holds every particle (the script's commands, ``set``, groups,
+variables, restarts and data files then mean what they mean on one rank, and a restart written
+by any number of ranks is the one-rank file). A run hands each rank the particles of its brick
+(:meth:`Domain.start_run`) and gathers them back at its end (:meth:`Domain.end_run`). In the
+run, at every neighbour-list build (:meth:`Domain.rebuild`):
+
+1. owned particles that left the brick move to their new rank with every per-atom field and
+   the history of their contacts (tangential springs, JKR neck flags, bonds, rolling state);
+2. each rank sends the particles within the ghost cutoff of another rank's brick (largest
+   diameter + JKR reach + bond and cohesion reach + skin) to it as ghosts;
+3. the list is built over owned + ghost rows, carrying the history by particle ids.
+
+Between builds only ghost positions, velocities and spins travel (:meth:`Domain.forward`).
+A pair of an owned and a ghost particle is computed on both of its ranks from the same numbers,
+so each rank's copy of its history stays the same and a pair across a boundary feels the force
+it would on one rank (up to the order of summation).
+"""
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+import numpy as np
+
+from ..core.state import ParticleState
+from ..neighbor import cells
+from .ghosts import FORWARD, GHOST_FIELDS, GhostedView, key_ids, merge_contacts, parts_empty
+from .grid import Grid, choose_shape
+
+_TAG_FORWARD = 71
+_WIDTH = 9          # x, v, omega of one ghost
+
+
+class Domain:
+    """The decomposition of one simulation over the ranks of ``comm``."""
+
+    def __init__(self, comm, processors=(None, None, None)):
+        from mpi4py import MPI
+        self._mpi = MPI
+        self.comm = comm
+        self.rank = comm.Get_rank()
+        self.size = comm.Get_size()
+        self.processors = tuple(processors)
+        self.grid: Grid | None = None
+        self.view: GhostedView | None = None
+        self.cutoff = 0.0
+        self._send: list[tuple[int, np.ndarray]] = []
+        self._recv: list[tuple[int, int, int]] = []
+        self._pending = None          # contacts to carry at the next build, from a gather
+        self._state_layout = -1
+        self._view_layout = 0
+        self._sorted_at = -(1 << 62)
+        self.ghost_count = 0
+        self.migrated = 0
+        self.builds = 0
+        self.forward_values = 0       # doubles received by forward communication in this run
+
+    @property
+    def root(self) -> bool:
+        return self.rank == 0
+
+    # -- reductions --------------------------------------------------------------------------
+    def max(self, value: float) -> float:
+        return self.comm.allreduce(value, op=self._mpi.MAX)
+
+    def min(self, value: float) -> float:
+        return self.comm.allreduce(value, op=self._mpi.MIN)
+
+    def sum(self, value):
+        return self.comm.allreduce(value, op=self._mpi.SUM)
+
+    def any(self, flag: bool) -> bool:
+        return bool(self.comm.allreduce(bool(flag), op=self._mpi.LOR))
+
+    # -- a run's start and end ---------------------------------------------------------------
+    def start_run(self, sim) -> None:
+        """Every rank holds every particle: keep the owned ones; the contacts go along to the
+        first build."""
+        box = sim.box
+        shape = choose_shape(self.size, box.length, self.processors)
+        given = sim.processor_cuts           # ``balance``, for the grid shape it was made on
+        cuts = [given[a] if a in given and len(given[a]) == p + 1
+                else np.linspace(0.0, 1.0, p + 1) for a, p in enumerate(shape)]
+        self.grid = Grid(shape, box.lo, box.hi, box.periodic, cuts)
+        nl = sim.neighbor
+        self._pending = nl.contacts_by_id()
+        s = sim.state
+        if box.periodic.any():
+            cells.wrap_periodic(s.x, s.image, box.lo, box.length, box.periodic)
+        s.remove(np.flatnonzero(self.grid.owner(s.x) != self.rank))
+        self.view = None
+        self.forward_values = 0
+        self.migrated = 0
+        self.builds = 0
+
+    def end_run(self, sim) -> None:
+        """Every rank gets every particle back (in id order) and a list over them all, built
+        with every contact's history: the state between runs is the one-rank state."""
+        s = sim.state
+        nl = sim.neighbor
+        contacts = self._own_contacts(sim)
+        self._pending = None
+        everything = self.comm.allgather((_copy_rows(s), contacts))
+        _replace_rows(s, [e[0] for e in everything])
+        width = nl.hist_len
+        merged = merge_contacts([e[1] for e in everything], s.id, width)
+        nl.build(s, sim.box, sim.threads_now, drop_lost=True, carried=merged)
+        self.view = None
+        self._state_layout = -1
+
+    @contextmanager
+    def replicated(self, sim):
+        """Every particle on every rank for the length of the block (insertion: the same seed
+        places the same particles whatever the rank count); then each keeps its own again."""
+        s = sim.state
+        contacts = self._own_contacts(sim)
+        everything = self.comm.allgather((_copy_rows(s), contacts))
+        _replace_rows(s, [e[0] for e in everything])
+        try:
+            yield
+        finally:
+            self._pending = merge_contacts([e[1] for e in everything], s.id,
+                                           sim.neighbor.hist_len)
+            s.remove(np.flatnonzero(self.grid.owner(s.x) != self.rank))
+
+    @contextmanager
+    def gathered_on_root(self, sim):
+        """Rank 0 sees every particle, in id order, for the block (outputs); the others none."""
+        parts = self.comm.gather(_copy_rows(sim.state), root=0)
+        if not self.root:
+            yield False
+            return
+        full = ParticleState(capacity=1)
+        for name in sim.state.field_names():
+            if not full.has_field(name):
+                shape, dtype = sim.state.field_spec(name)
+                full.add_field(name, shape, dtype)
+        _replace_rows(full, parts)
+        full.next_id = sim.state.next_id
+        saved = sim.state
+        sim.state = full
+        try:
+            yield True
+        finally:
+            sim.state = saved
+
+    def _own_contacts(self, sim):
+        if self._pending is not None:
+            return self._pending
+        if self.view is None:
+            return parts_empty(sim.neighbor.hist_len)
+        return sim.neighbor.contacts_by_id()
+
+    # -- a step -----------------------------------------------------------------------------
+    def needs_rebuild(self, sim) -> bool:
+        """One rank's particles moved too far, or its rows changed: all rebuild."""
+        s = sim.state
+        if self.view is None or s.layout_version != self._state_layout:
+            local = True
+        else:
+            local = sim.neighbor.needs_rebuild(self.view, sim.moved_hint)
+        return self.any(local)
+
+    def rebuild(self, sim, drop_lost: bool = False) -> None:
+        s, box, nl = sim.state, sim.box, sim.neighbor
+        contacts = self._own_contacts(sim)
+        self._pending = None
+        if box.periodic.any():
+            cells.wrap_periodic(s.x, s.image, box.lo, box.length, box.periodic)
+        parts = [contacts] + self._migrate(s, contacts)
+        self._sort_when_due(s, nl, sim.step)
+        contacts = merge_contacts(parts, s.id, nl.hist_len)
+        # the same reach and ghost cutoff on every rank (the rows changed on some ranks only)
+        r_max = self.max(float(s.radius.max()) if s.n else 0.0)
+        nl.reach = sim.pair.reach(r_max) if sim.pair is not None else 0.0
+        self.cutoff = 2.0 * r_max + nl.reach + nl.skin
+        ghosts = self._borders(s)
+        self._view_layout += 1
+        view = GhostedView(s, ghosts["id"].shape[0], self._view_layout)
+        view.fill_ghosts(ghosts)
+        self.view = view
+        self.ghost_count = view.n - view.nlocal
+        nl.build(view, box, sim.threads_now, drop_lost=drop_lost, carried=contacts,
+                 owned=view.nlocal)
+        self._state_layout = sim._layout_seen = s.layout_version
+        self.builds += 1
+
+    def _migrate(self, s, contacts) -> list:
+        """Owned particles outside the brick go to their owner, with their contacts."""
+        dest = self.grid.owner(s.x)
+        leaving = dest != self.rank
+        sends = [None] * self.size
+        if leaving.any():
+            a, b = key_ids(contacts[0])
+            for r in np.unique(dest[leaving]):
+                rows = np.flatnonzero(dest == r)
+                ids = s.id[rows]
+                sel = np.isin(a, ids) | np.isin(b, ids)
+                sends[int(r)] = (_copy_rows(s, rows), tuple(c[sel] for c in contacts))
+        received = self.comm.alltoall(sends)
+        if leaving.any():
+            s.remove(np.flatnonzero(leaving))
+        parts = []
+        for item in received:
+            if item is not None:
+                s.append_rows(item[0])
+                parts.append(item[1])
+                self.migrated += int(item[0]["id"].shape[0])
+        return parts
+
+    def _sort_when_due(self, s, nl, step: int) -> None:
+        """Owned rows in cell order every ``sort_every`` steps (LAMMPS ``atom_modify sort``):
+        migrants are appended at the end, far in memory from their neighbours."""
+        if nl.sort_every <= 0 or step - self._sorted_at < nl.sort_every or s.n < 2:
+            return
+        self._sorted_at = step
+        lo, hi = s.x.min(axis=0), s.x.max(axis=0)
+        edge = max(float((hi - lo).max()) / 64.0, 1e-300)
+        cell = np.floor((s.x - lo) / edge).astype(np.int64)
+        order = np.lexsort((cell[:, 0], cell[:, 1], cell[:, 2]))
+        s.permute(order)
+
+    def _borders(self, s) -> dict[str, np.ndarray]:
+        """Send each rank the owned particles it needs as ghosts; returns the ghosts received."""
+        targets = self.grid.ghost_targets(s.x, self.rank, self.cutoff)
+        sends = [None] * self.size
+        self._send = []
+        for r, rows in enumerate(targets):
+            if rows.size:
+                sends[r] = {name: getattr(s, name)[rows] for name in GHOST_FIELDS}
+                self._send.append((r, rows))
+        received = self.comm.alltoall(sends)
+        self._recv = []
+        offset = 0
+        chunks = []
+        for r, item in enumerate(received):
+            if item is not None and item["id"].shape[0]:
+                count = int(item["id"].shape[0])
+                self._recv.append((r, offset, count))
+                offset += count
+                chunks.append(item)
+        if not chunks:
+            return {name: getattr(s, name)[:0] for name in GHOST_FIELDS}
+        return {name: np.concatenate([c[name] for c in chunks]) for name in GHOST_FIELDS}
+
+    def forward(self) -> None:
+        """Ghost positions, velocities and spins from their owners (every step between builds)."""
+        view = self.view
+        MPI = self._mpi
+        requests, keep = [], []
+        for r, offset, count in self._recv:
+            buf = np.empty((count, _WIDTH))
+            keep.append((buf, offset, count))
+            requests.append(self.comm.Irecv(buf, source=r, tag=_TAG_FORWARD))
+        for r, rows in self._send:
+            buf = np.empty((rows.size, _WIDTH))
+            for k, name in enumerate(FORWARD):
+                buf[:, 3 * k:3 * k + 3] = getattr(view, name)[rows]
+            keep.append((buf, 0, 0))
+            requests.append(self.comm.Isend(buf, dest=r, tag=_TAG_FORWARD))
+        MPI.Request.Waitall(requests)
+        base = view.nlocal
+        for buf, offset, count in keep:
+            if count:
+                rows = slice(base + offset, base + offset + count)
+                for k, name in enumerate(FORWARD):
+                    getattr(view, name)[rows] = buf[:, 3 * k:3 * k + 3]
+                self.forward_values += buf.size
+
+    def describe(self, threads: int) -> str:
+        shape = self.grid.describe() if self.grid is not None else "?"
+        return f"{self.size} MPI ranks ({shape} grid) x {threads} thread(s)"
+
+
+def _copy_rows(s: ParticleState, rows=None) -> dict[str, np.ndarray]:
+    data = s.rows_of(slice(None) if rows is None else rows)
+    return {name: np.array(arr, copy=True) for name, arr in data.items()}
+
+
+def _replace_rows(s: ParticleState, parts: list[dict[str, np.ndarray]]) -> None:
+    """``s`` becomes the particles of ``parts`` in id order."""
+    parts = [p for p in parts if p["id"].shape[0]]
+    s.remove(np.arange(s.n))
+    if not parts:
+        return
+    data = {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
+    order = np.argsort(data["id"], kind="stable")
+    s.append_rows({name: arr[order] for name, arr in data.items()})

@@ -1,0 +1,62 @@
+"""Ghost particles: copies of other ranks' particles near this rank's subdomain.
+
+They live in the rows just past the owned ones, in the state's own buffers
+(:meth:`ParticleState.with_extra_rows`), so the contact kernel reads owned and ghost rows as
+one set of arrays without a copy of the owned ones. The list over that set keeps every pair
+with at least one owned particle (``neighbor.owned.drop_ghost_pairs``): a pair of an owned and a ghost
+particle is computed on both ranks, each keeping the force on its own particle (LAMMPS'
+``newton off`` across subdomains), so no force is sent back.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# what a ghost carries at a build (the kernels read these); x, v and omega follow every step
+GHOST_FIELDS = ("id", "type", "mask", "x", "v", "omega", "radius", "density", "mass")
+VIEW_FIELDS = GHOST_FIELDS + ("f", "torque", "image")
+FORWARD = ("x", "v", "omega")
+
+
+class GhostedView:
+    """Owned rows ``0..nlocal`` then ghost rows, with the attributes the neighbour list and the
+    contact kernels read from a :class:`ParticleState`."""
+
+    def __init__(self, state, nghost: int, layout_version: int):
+        self.nlocal = state.n
+        self.n = state.n + nghost
+        for name, arr in state.with_extra_rows(nghost, VIEW_FIELDS).items():
+            setattr(self, name, arr)
+        self.layout_version = layout_version
+
+    def fill_ghosts(self, data: dict[str, np.ndarray]) -> None:
+        ghosts = slice(self.nlocal, self.n)
+        for name in GHOST_FIELDS:
+            getattr(self, name)[ghosts] = data[name]
+        self.image[ghosts] = 0
+        self.f[ghosts] = 0.0
+        self.torque[ghosts] = 0.0
+
+
+def key_ids(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The two particle ids of each contact key (lower id in the high word)."""
+    return keys >> 32, keys & 0xFFFFFFFF
+
+
+def merge_contacts(parts, owned_ids: np.ndarray, width: int):
+    """One sorted (keys, rows, low_first) from several, the first copy of a key winning (this
+    rank's own before those other ranks sent), keeping the contacts of an owned particle."""
+    parts = [p for p in parts if p[0].shape[0]]
+    if not parts:
+        return parts_empty(width)
+    keys = np.concatenate([p[0] for p in parts])
+    rows = np.concatenate([p[1] for p in parts])
+    low = np.concatenate([p[2] for p in parts])
+    keys, first = np.unique(keys, return_index=True)
+    rows, low = rows[first], low[first]
+    a, b = key_ids(keys)
+    mine = np.isin(a, owned_ids) | np.isin(b, owned_ids)
+    return keys[mine], rows[mine], low[mine]
+
+
+def parts_empty(width: int):
+    return (np.zeros(0, dtype=np.int64), np.zeros((0, width)), np.zeros(0, dtype=np.bool_))

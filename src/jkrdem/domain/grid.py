@@ -1,0 +1,122 @@
+"""The processor grid: which rank owns which slab of space (``processors``, ``balance``).
+
+Space is cut along each axis into ``P`` slabs at fractional positions ``cuts`` (0 … 1 of the
+box length, LAMMPS' xsplit/ysplit/zsplit), so a rank's subdomain is one brick of a Px×Py×Pz
+grid; ``balance`` moves the cuts, never the grid. Every rank can tell the owner of any point
+(:meth:`Grid.owner`), so particles migrate straight to their new rank in one exchange, and the
+ranks that need a particle as a ghost are those whose brick lies within the ghost cutoff
+(per axis, through the periodic images: :meth:`Grid.ghost_targets`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from itertools import product
+
+import numpy as np
+
+from ..core.errors import InputError
+
+
+def choose_shape(nranks: int, length, fixed=(None, None, None)) -> tuple[int, int, int]:
+    """Px·Py·Pz = nranks with the least cut area per subdomain (LAMMPS' default ``processors *
+    * *``); ``fixed``: the counts the user gave (None: free), as ``processors 2 * *``."""
+    length = np.asarray(length, dtype=float)
+    best, best_area = None, np.inf
+    for px, py in product(range(1, nranks + 1), repeat=2):
+        if nranks % (px * py):
+            continue
+        shape = (px, py, nranks // (px * py))
+        if any(f is not None and f != s for f, s in zip(fixed, shape)):
+            continue
+        sub = length / np.array(shape)
+        area = sub[0] * sub[1] + sub[1] * sub[2] + sub[0] * sub[2]
+        if area < best_area * (1.0 - 1e-12):
+            best, best_area = shape, area
+    if best is None:
+        raise InputError(f"processors {' '.join('*' if f is None else str(f) for f in fixed)}: "
+                         f"no grid of that shape has {nranks} ranks",
+                         token=" ".join('*' if f is None else str(f) for f in fixed),
+                         command="processors")
+    return best
+
+
+@dataclass
+class Grid:
+    """A Px×Py×Pz brick decomposition of the box ``lo``…``hi``; rank = ix + Px·(iy + Py·iz)."""
+    shape: tuple[int, int, int]
+    lo: np.ndarray
+    hi: np.ndarray
+    periodic: np.ndarray
+    cuts: list = field(default_factory=list)
+
+    def __post_init__(self):
+        self.lo = np.asarray(self.lo, dtype=float).copy()
+        self.hi = np.asarray(self.hi, dtype=float).copy()
+        self.periodic = np.asarray(self.periodic, dtype=bool).copy()
+        if not self.cuts:
+            self.cuts = [np.linspace(0.0, 1.0, p + 1) for p in self.shape]
+
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
+
+    def coords(self, rank: int) -> tuple[int, int, int]:
+        px, py, _ = self.shape
+        return rank % px, (rank // px) % py, rank // (px * py)
+
+    def brick(self, rank: int) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of ``rank``'s subdomain; a non-periodic axis' outer bricks reach to ±inf, so
+        a particle outside a shrink-wrapped or fixed box still has an owner."""
+        c = self.coords(rank)
+        length = self.hi - self.lo
+        lo = np.array([self.lo[a] + self.cuts[a][c[a]] * length[a] for a in range(3)])
+        hi = np.array([self.lo[a] + self.cuts[a][c[a] + 1] * length[a] for a in range(3)])
+        for a in range(3):
+            if not self.periodic[a]:
+                if c[a] == 0:
+                    lo[a] = -np.inf
+                if c[a] == self.shape[a] - 1:
+                    hi[a] = np.inf
+        return lo, hi
+
+    def owner(self, x: np.ndarray) -> np.ndarray:
+        """The rank owning each point of ``x`` (n, 3)."""
+        length = self.hi - self.lo
+        idx = []
+        for a in range(3):
+            frac = (x[:, a] - self.lo[a]) / length[a]
+            if self.periodic[a]:
+                frac = frac - np.floor(frac)
+            k = np.searchsorted(self.cuts[a], frac, side="right") - 1
+            idx.append(np.clip(k, 0, self.shape[a] - 1))
+        return (idx[0] + self.shape[0] * (idx[1] + self.shape[1] * idx[2])).astype(np.int64)
+
+    def ghost_targets(self, x: np.ndarray, me: int, cutoff: float) -> list[np.ndarray]:
+        """For each rank, the rows of ``x`` (particles owned by ``me``) within ``cutoff`` of its
+        brick along every axis, through periodic images (none for ``me`` itself: its own
+        periodic neighbours are found by the list's minimum image)."""
+        length = self.hi - self.lo
+        out = []
+        for r in range(self.size):
+            if r == me:
+                out.append(np.zeros(0, dtype=np.int64))
+                continue
+            lo, hi = self.brick(r)
+            near = np.ones(x.shape[0], dtype=bool)
+            for a in range(3):
+                if np.isinf(lo[a]) and np.isinf(hi[a]):
+                    continue
+                d = _interval_distance(x[:, a], lo[a], hi[a])
+                if self.periodic[a]:
+                    d = np.minimum(d, np.minimum(_interval_distance(x[:, a] + length[a], lo[a], hi[a]),
+                                                 _interval_distance(x[:, a] - length[a], lo[a], hi[a])))
+                near &= d <= cutoff
+            out.append(np.flatnonzero(near))
+        return out
+
+    def describe(self) -> str:
+        return f"{self.shape[0]} x {self.shape[1]} x {self.shape[2]}"
+
+
+def _interval_distance(v: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    return np.maximum(np.maximum(lo - v, v - hi), 0.0)

@@ -1,0 +1,113 @@
+"""Runs one MPI test case on however many ranks it was started with and writes, from rank 0,
+the particles by id (``OUT.npz``): ``mpiexec -n 2 python mpi_cases.py CASE OUT``.
+tests/domain/test_mpi.py compares the files of 1 and 2 ranks."""
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parents[1]
+sys.path.insert(0, str(REPO / "bench"))
+sys.path.insert(0, str(REPO / "tests"))
+
+import jkrdem  # noqa: E402
+from jkrdem.integrate.fixes import Fix  # noqa: E402
+
+STEPS = 200
+
+
+class PullApart(Fix):
+    """±F along x on particles 1 and 2, ramped up over ``ramp`` steps: a JKR pair under a
+    tension above 0.9 F_c rests in its neck (δ < 0)."""
+
+    def __init__(self, force: float, ramp: int):
+        super().__init__("pull")
+        self.force, self.ramp = force, ramp
+
+    def post_force(self, sim, update):
+        s = sim.state
+        f = self.force * min(1.0, sim.step / self.ramp)
+        for pid, sign in ((1, -1.0), (2, 1.0)):
+            s.f[np.flatnonzero(s.id == pid), 0] += sign * f
+
+
+def bed(sim_steps=STEPS):
+    from workloads import SHIPPED_10K, build
+    sim = build(SHIPPED_10K, "jkr", threads=1)
+    rng = np.random.default_rng(1)
+    sim.state.v[:] += rng.normal(0.0, 0.05, sim.state.v.shape)
+    if os.environ.get("BALANCE"):
+        sim.command("balance 1.05 shift xyz 10 1.05")
+    sim.run(sim_steps)
+    return sim, {}
+
+
+def neck():
+    """A JKR pair pulled at 0.97 of its pull-off force, held in the neck (δ ≈ −0.25 δ_c),
+    carried along
+    a periodic x of 5 mm split in two: the pair is longer than a subdomain, so it straddles a
+    boundary all the time and its particles cross one every ~60 steps."""
+    from jkrdem.tools.validate.cases._setup import JKR_GENERAL, R, GAMMA, make_sim
+    L = 5e-3
+    sim = make_sim(JKR_GENERAL, boundary=("p", "f", "f"), lo=(0, -L, -L), hi=(L, L, L),
+                   skin=4e-4)
+    sim.threads = 1
+    sim.processors = (2, 1, 1) if sim.comm is not None else (None, None, None)
+    sim.add_particles([[1e-3, 0, 0], [1e-3 + 2 * R - 1e-6, 0, 0]], radius=R, density=2500.0)
+    f_c = 3.0 * np.pi * GAMMA * 0.5 * R        # 1.5 π w R*, w = 2γ, R* = R/2
+    sim.add_fix(jkrdem.NVESphere("nve"))
+    sim.add_fix(PullApart(0.97 * f_c, 2000))
+    sim.dt = 5e-6
+    sim.run(3000)                   # settles, damped, at the tension's equilibrium in the neck
+    x0 = sim.extract("x")[:, 0] + sim.extract("image")[:, 0] * L
+    sim.set_velocity(slice(None), (20.0, None, None))
+    sim.run(12_600)
+    x1 = sim.extract("x")[:, 0] + sim.extract("image")[:, 0] * L
+    stats = sim.contact_stats()
+    d = sim.extract("x")[1, 0] - sim.extract("x")[0, 0]
+    gap = d - L * np.round(d / L) - 2 * R
+    return sim, {"crossings": int(np.sum(np.floor((x1 - x0) / (0.5 * L)))),
+                 "neck": stats["neck_contacts"], "contacts": stats["contacts"], "gap": gap}
+
+
+def script(name: str, variables: dict | None = None):
+    """A script of tests/domain/scripts through the script front end, in its folder."""
+    from jkrdem.script import ScriptRunner
+    sim = jkrdem.Simulation(quiet=True)
+    sim.threads = 1
+    variables = {"examples": str(REPO / "examples"), **(variables or {})}
+    runner = ScriptRunner(sim, {k: [str(v)] for k, v in variables.items()})
+    os.chdir(os.environ.get("JKRDEM_CASE_DIR", HERE / "scripts"))
+    runner.run_file(f"in.{name}")
+    return sim, {}
+
+
+CASES = {"bed": bed, "neck": neck,
+         "agglomerate": lambda: script("agglomerate", {"n": os.environ.get("N", 200),
+                                                       "vx": os.environ.get("VX", 3)}),
+         "restart_write": lambda: script("restart_write"),
+         "restart_read": lambda: script("restart_read"),
+         "drum_settle": lambda: script("drum_settle"),
+         "drum": lambda: script("drum"),
+         "pack": lambda: script("pack"),
+         "stream": lambda: script("stream")}
+
+
+def main() -> None:
+    case, out = sys.argv[1], os.path.abspath(sys.argv[2])
+    sim, extra = CASES[case]()
+    if sim.writes_output:
+        s = sim.state
+        np.savez(out, ids=sim.extract("id"), x=sim.extract("x"), v=sim.extract("v"),
+                 omega=sim.extract("omega"), image=sim.extract("image"),
+                 box=np.array([sim.box.lo, sim.box.hi]), step=sim.step,
+                 ranks=1 if sim.comm is None else sim.comm.Get_size(), n=s.n,
+                 **{k: np.asarray(v) for k, v in extra.items()})
+
+
+if __name__ == "__main__":
+    main()

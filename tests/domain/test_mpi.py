@@ -1,0 +1,109 @@
+"""Two MPI ranks against one (issue 14's acceptance): the same physics up to the order of
+summation, and bit for bit between two runs on two ranks.
+
+Each case (tests/domain/mpi_cases.py) runs as a script of its own under ``mpiexec -n 2`` (the
+mpich wheel of the ``mpi`` extra) and on one process, 200 steps from a state with contacts.
+Tolerance: 1e-10 of the box size. The runs start from the same numbers and differ only in the
+order in which the contact forces on a particle are summed (rows are ordered otherwise on two
+ranks), a relative 1e-16 per step; over 200 steps of a dense packing that grows to ~1e-17 m
+(measured: bed 8e-17 m, neck pair 5e-15 m over 15,600 steps, agglomerate 2e-18 m). A slip in
+migration, a lost history row or a missing ghost shows at 1e-6 m or more.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+HERE = Path(__file__).resolve().parent
+CASES = HERE / "mpi_cases.py"
+REPO = HERE.parents[1]
+sys.path.insert(0, str(REPO / "bench"))
+import workloads  # noqa: E402
+
+MPIEXEC = shutil.which("mpiexec", path=os.path.dirname(sys.executable)) or shutil.which("mpiexec")
+TOL = 1e-10
+
+
+def _run(case: str, out: Path, ranks: int, cwd: Path, env: dict | None = None) -> dict:
+    cmd = [sys.executable, str(CASES), case, str(out)]
+    if ranks > 1:
+        assert MPIEXEC, "mpiexec not found: pip install '.[mpi]' (the test extra has it)"
+        cmd = [MPIEXEC, "-n", str(ranks)] + cmd
+    full_env = {**os.environ, "JKRDEM_CASE_DIR": str(cwd), **(env or {})}
+    full_env.pop("PMI_SIZE", None)
+    proc = subprocess.run(cmd, cwd=cwd, env=full_env, capture_output=True, text=True,
+                          timeout=600)
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    with np.load(out) as f:
+        return {k: f[k] for k in f.files}
+
+
+@pytest.fixture(scope="module")
+def workdir(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("mpi")
+    for f in (HERE / "scripts").iterdir():
+        shutil.copy(f, d)
+    return d
+
+
+def _compare(case: str, workdir: Path, env=None):
+    one = _run(case, workdir / f"{case}-1.npz", 1, workdir, env)
+    two = _run(case, workdir / f"{case}-2a.npz", 2, workdir, env)
+    again = _run(case, workdir / f"{case}-2b.npz", 2, workdir, env)
+    assert int(two["ranks"]) == 2 and int(one["ranks"]) == 1
+    assert np.array_equal(one["ids"], two["ids"])
+    size = float(np.max(one["box"][1] - one["box"][0]))
+    length = one["box"][1] - one["box"][0]
+    unwrap = [r["x"] + r["image"] * length for r in (one, two, again)]
+    assert np.abs(unwrap[0] - unwrap[1]).max() <= TOL * size
+    for name in ("x", "v", "omega", "image"):
+        assert np.array_equal(two[name], again[name]), f"{name} differs between 2-rank runs"
+    return one, two
+
+
+@pytest.mark.parametrize("balance", [False, True])
+def test_jkr_bed_10k(workdir, balance):
+    """The settled bed, on the default 1 x 1 x 2 grid (the bed fills the lower part of its box)
+    and after ``balance ... shift xyz``, which moves the cut to halve the particles."""
+    if not workloads.SHIPPED_10K.exists():
+        pytest.fail(f"the benchmark bed {workloads.SHIPPED_10K} is missing")
+    _compare("bed", workdir, {"BALANCE": "1"} if balance else None)
+
+
+def test_neck_pair_crosses_subdomain_boundaries_1000_times(workdir):
+    one, two = _compare("neck", workdir)
+    for r in (one, two):
+        assert int(r["crossings"]) >= 1000
+        assert int(r["contacts"]) == 1 and int(r["neck"]) == 1    # held, δ < 0
+        assert 0.0 < float(r["gap"])
+
+
+def test_bonded_agglomerate_moves_across_boundaries(workdir):
+    _compare("agglomerate", workdir)
+
+
+def test_rotating_drum_with_moving_mesh(workdir):
+    _run("drum_settle", workdir / "settle.npz", 1, workdir)
+    _compare("drum", workdir)
+
+
+@pytest.mark.parametrize("case", ["pack", "stream"])
+def test_insertion_is_independent_of_the_rank_count(workdir, case):
+    one, two = _compare(case, workdir)
+    assert int(one["n"]) == int(two["n"]) > 0
+
+
+def test_restart_written_on_two_ranks_continues_on_one(workdir):
+    cont2 = _run("restart_write", workdir / "rw.npz", 2, workdir)     # writes pack.restart
+    cont1 = _run("restart_read", workdir / "rr1.npz", 1, workdir)
+    cont2b = _run("restart_read", workdir / "rr2.npz", 2, workdir)
+    size = float(np.max(cont2["box"][1] - cont2["box"][0]))
+    assert np.array_equal(cont2["ids"], cont1["ids"])
+    assert np.abs(cont2["x"] - cont1["x"]).max() <= TOL * size
+    assert np.abs(cont2b["x"] - cont1["x"]).max() <= TOL * size
