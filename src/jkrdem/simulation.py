@@ -534,8 +534,8 @@ class Simulation:
             for out in list(self.outputs.values()):
                 out.start_run(self)
             return
-        with self.domain.gathered_on_root(self) as root:
-            for out in list(self.outputs.values()) if root else ():
+        with self.domain.global_view(self):
+            for out in list(self.outputs.values()) if self.writes_output else ():
                 out.start_run(self)
 
     def _make_pending_kick(self) -> None:
@@ -636,7 +636,11 @@ class Simulation:
             self._warn_deep_overlaps()
             self._compute_forces(update=False)
         for fix in list(self.fixes.values()):
-            fix.setup_end(self)
+            if self.domain is not None and fix.reads_global_state:
+                with self.domain.global_view(self):
+                    fix.setup_end(self)
+            else:
+                fix.setup_end(self)
         self._report_pending = s.n == 0     # reported when insertion brings the first ones
         report.report_setup(self)
         for text in self.materials.warnings:        # soft_particles yes below the E limit
@@ -809,7 +813,11 @@ class Simulation:
             else:
                 self.kick_pending = True
         for hook in ends:
-            hook(self)
+            if domain is not None and hook.__self__.reads_global_state:
+                with domain.global_view(self):
+                    hook(self)
+            else:
+                hook(self)
         self._check_state()
         if self.step >= self._output_step():
             self._next_output = None
@@ -818,8 +826,8 @@ class Simulation:
                 for out in due:
                     out.write(self)
             elif due:
-                with domain.gathered_on_root(self) as root:
-                    for out in due if root else ():
+                with domain.global_view(self):
+                    for out in due if self.writes_output else ():
                         out.write(self)
 
     def _output_step(self) -> int:

@@ -40,10 +40,15 @@ def bed(sim_steps=STEPS):
     sim = build(SHIPPED_10K, "jkr", threads=1)
     rng = np.random.default_rng(1)
     sim.state.v[:] += rng.normal(0.0, 0.05, sim.state.v.shape)
-    if os.environ.get("BALANCE"):
+    extra = {}
+    if os.environ.get("BALANCE") == "command":
         sim.command("balance 1.05 shift xyz 10 1.05")
+    elif os.environ.get("BALANCE") == "fix":
+        sim.command("fix bal all balance 50 1.05 shift z 10 1.05")
     sim.run(sim_steps)
-    return sim, {}
+    if "bal" in sim.fixes:
+        extra = {"imbalance": sim.fixes["bal"].imbalance, "balances": sim.fixes["bal"].balances}
+    return sim, extra
 
 
 def neck():
@@ -83,7 +88,11 @@ def script(name: str, variables: dict | None = None):
     runner = ScriptRunner(sim, {k: [str(v)] for k, v in variables.items()})
     os.chdir(os.environ.get("JKRDEM_CASE_DIR", HERE / "scripts"))
     runner.run_file(f"in.{name}")
-    return sim, {}
+    extra = {}
+    if os.path.exists("print.txt") and sim.writes_output:
+        extra["printed"] = np.loadtxt("print.txt", ndmin=2)
+        os.remove("print.txt")
+    return sim, extra
 
 
 CASES = {"bed": bed, "neck": neck,

@@ -67,13 +67,18 @@ def _compare(case: str, workdir: Path, env=None):
     return one, two
 
 
-@pytest.mark.parametrize("balance", [False, True])
+@pytest.mark.parametrize("balance", ["", "command", "fix"])
 def test_jkr_bed_10k(workdir, balance):
-    """The settled bed, on the default 1 x 1 x 2 grid (the bed fills the lower part of its box)
-    and after ``balance ... shift xyz``, which moves the cut to halve the particles."""
+    """The settled bed, on the default 1 x 1 x 2 grid (the bed fills the lower part of its box:
+    1.74 times the mean count on one rank), after ``balance ... shift xyz`` and with
+    ``fix balance 50 1.05 shift z``, each of which moves the cut to halve the particles."""
     if not workloads.SHIPPED_10K.exists():
         pytest.fail(f"the benchmark bed {workloads.SHIPPED_10K} is missing")
-    _compare("bed", workdir, {"BALANCE": "1"} if balance else None)
+    one, two = _compare("bed", workdir, {"BALANCE": balance})
+    if balance == "fix":
+        # balanced once at the set-up; at the later checks the counts are within 1.05
+        assert int(two["balances"]) == 1 and float(two["imbalance"]) < 1.05
+        assert int(one["balances"]) == 0
 
 
 def test_neck_pair_crosses_subdomain_boundaries_1000_times(workdir):
@@ -89,8 +94,13 @@ def test_bonded_agglomerate_moves_across_boundaries(workdir):
 
 
 def test_rotating_drum_with_moving_mesh(workdir):
+    """Also what fix print writes during the run: the mesh force (summed over the ranks), ke,
+    atoms and a reduce compute (evaluated over every particle)."""
     _run("drum_settle", workdir / "settle.npz", 1, workdir)
-    _compare("drum", workdir)
+    one, two = _compare("drum", workdir)
+    assert one["printed"].shape == two["printed"].shape == (5, 4)      # steps 0, 50 ... 200
+    assert np.all(one["printed"][:, 2] == 400)
+    np.testing.assert_allclose(two["printed"], one["printed"], rtol=1e-8, atol=1e-14)
 
 
 @pytest.mark.parametrize("case", ["pack", "stream"])
@@ -107,3 +117,45 @@ def test_restart_written_on_two_ranks_continues_on_one(workdir):
     assert np.array_equal(cont2["ids"], cont1["ids"])
     assert np.abs(cont2["x"] - cont1["x"]).max() <= TOL * size
     assert np.abs(cont2b["x"] - cont1["x"]).max() <= TOL * size
+
+
+def _jkrdem_on_two_ranks(script: str, cwd: Path) -> subprocess.CompletedProcess:
+    path = cwd / "in.error_case"
+    path.write_text(script)
+    env = {k: v for k, v in os.environ.items() if k != "PMI_SIZE"}
+    return subprocess.run([MPIEXEC, "-n", "2", sys.executable, "-m", "jkrdem", "run", str(path),
+                           "--log", "none"], cwd=cwd, env=env, capture_output=True, text=True,
+                          timeout=300)
+
+
+_BOX = """units si
+boundary f f f
+region box block 0 0.01 0 0.01 0 0.01 units box
+create_box 1 box
+fix m1 all property/global youngsModulus peratomtype 1e7
+fix m2 all property/global poissonsRatio peratomtype 0.25
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history
+pair_coeff * *
+fix integrate all nve/sphere
+timestep 1e-6
+"""
+
+
+def test_a_script_mistake_stops_every_rank_with_one_message(workdir):
+    proc = _jkrdem_on_two_ranks("processors 3 1 1\n" + _BOX + "run 10\n", workdir)
+    assert proc.returncode == 2
+    assert proc.stderr.count("no grid of that shape has 2 ranks") == 1
+    assert "Traceback" not in proc.stderr
+
+
+def test_a_particle_leaving_the_box_on_one_rank_stops_them_all(workdir):
+    script = (_BOX + "create_atoms 1 single 0.002 0.005 0.005 units box\n"
+              "create_atoms 1 single 0.008 0.005 0.005 units box\n"
+              "set atom 2 diameter 0.001 density 2500 vx 500\n"
+              "set atom 1 diameter 0.001 density 2500\nrun 100\n")
+    proc = _jkrdem_on_two_ranks(script, workdir)
+    assert proc.returncode != 0
+    assert "particle 2 left the fixed boundary along x" in proc.stderr
+    assert "Traceback" not in proc.stderr

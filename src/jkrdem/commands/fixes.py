@@ -139,7 +139,29 @@ def fix_wall_gran(runner, fix_id, group, args):
     runner.sim.add_fix(wall)
 
 
+def fix_balance(runner, fix_id, group, args):
+    """``fix ID group balance Nfreq thresh shift dims Niter stopthresh`` (domain/balance.py)."""
+    expect(args, (6, None), "fix ID group balance Nfreq thresh shift dims Niter stopthresh")
+    every = integer(args[0], "fix balance Nfreq")
+    thresh = number(args[1], "fix balance thresh")
+    style = choice(args[2], ("shift", "rcb"), "fix balance style")
+    if style == "rcb":
+        raise InputError("fix balance rcb is not available in jkrdem: the subdomains are bricks "
+                         "of a Px x Py x Pz grid; use shift", token="rcb")
+    dims = args[3]
+    if not dims or any(c not in "xyz" for c in dims) or len(set(dims)) != len(dims):
+        raise InputError(f"fix balance shift: dims must be letters of xyz, got '{dims}'",
+                         token=dims)
+    integer(args[4], "fix balance Niter")
+    number(args[5], "fix balance stopthresh")
+    if args[6:]:
+        raise InputError(f"fix balance: keyword '{args[6]}' is not supported", token=args[6])
+    from ..domain.balance import FixBalance
+    runner.sim.add_fix(FixBalance(fix_id, every, thresh, dims, group))
+
+
 FIX_STYLES = {
+    "balance": fix_balance,
     "property/global": fix_property_global,
     "nve/sphere": fix_nve_sphere,
     "gravity": fix_gravity,

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..core.state import ParticleState
 from ..neighbor import cells
+from .balance import FixBalance, rebalance
 from .ghosts import FORWARD, GHOST_FIELDS, GhostedView, key_ids, merge_contacts, parts_empty
 from .grid import Grid, choose_shape
 
@@ -108,6 +109,8 @@ class Domain:
         nl.build(s, sim.box, sim.threads_now, drop_lost=True, carried=merged)
         self.view = None
         self._state_layout = -1
+        # the next run starts from this run's cuts (moved by fix balance, as LAMMPS keeps them)
+        sim.processor_cuts = dict(enumerate(c.copy() for c in self.grid.cuts))
 
     @contextmanager
     def replicated(self, sim):
@@ -125,25 +128,53 @@ class Domain:
             s.remove(np.flatnonzero(self.grid.owner(s.x) != self.rank))
 
     @contextmanager
-    def gathered_on_root(self, sim):
-        """Rank 0 sees every particle, in id order, for the block (outputs); the others none."""
-        parts = self.comm.gather(_copy_rows(sim.state), root=0)
-        if not self.root:
-            yield False
-            return
+    def global_view(self, sim):
+        """Every rank sees every particle, in id order, for the block, and the global vectors
+        of fixes that sum over their particles (``Fix.reduction``: mesh forces, mass flow) are
+        reduced over the ranks: thermo, dumps and the fixes that read global values (ave/time,
+        print) then see what one process would. Nothing written to the particles in the block
+        is kept."""
+        summed = [(arr, arr.copy()) for fix in sim.fixes.values()
+                  for arr in fix.summed_arrays() if arr.dtype == np.float64 and arr.size]
+        for arr, own in summed:
+            self.comm.Allreduce(own, arr, op=self._mpi.SUM)
+        reduced = self._reduce_fix_vectors(sim)
+        parts = self.comm.allgather(_copy_rows(sim.state))
         full = ParticleState(capacity=1)
         for name in sim.state.field_names():
             if not full.has_field(name):
-                shape, dtype = sim.state.field_spec(name)
-                full.add_field(name, shape, dtype)
+                full.add_field(name, *sim.state.field_spec(name))
         _replace_rows(full, parts)
         full.next_id = sim.state.next_id
         saved = sim.state
         sim.state = full
+        for fix_id, values in reduced.items():
+            sim.fixes[fix_id].compute_vector = lambda _sim, v=values: v.copy()
         try:
-            yield True
+            yield
         finally:
             sim.state = saved
+            for arr, own in summed:
+                arr[...] = own
+            for fix_id in reduced:
+                vars(sim.fixes[fix_id]).pop("compute_vector", None)
+
+    def _reduce_fix_vectors(self, sim) -> dict[str, np.ndarray]:
+        from ..core.errors import JkrdemError
+        ops = {"sum": self._mpi.SUM, "max": self._mpi.MAX}
+        out = {}
+        for fix_id, fix in sim.fixes.items():
+            op = getattr(fix, "reduction", None)
+            if op is None or not hasattr(fix, "compute_vector") or fix.summed_arrays():
+                continue        # a vector made from summed arrays is right once they are
+            try:
+                local = np.ascontiguousarray(fix.compute_vector(sim), dtype=np.float64)
+            except JkrdemError:         # a fix without the vector (mesh/surface, no stress)
+                continue
+            total = np.empty_like(local)
+            self.comm.Allreduce(local, total, op=ops[op])
+            out[fix_id] = total
+        return out
 
     def _own_contacts(self, sim):
         if self._pending is not None:
@@ -168,6 +199,9 @@ class Domain:
         self._pending = None
         if box.periodic.any():
             cells.wrap_periodic(s.x, s.image, box.lo, box.length, box.periodic)
+        for fix in sim.fixes.values():
+            if isinstance(fix, FixBalance) and fix.due(sim.step):
+                rebalance(self, sim, fix)
         parts = [contacts] + self._migrate(s, contacts)
         self._sort_when_due(s, nl, sim.step)
         contacts = merge_contacts(parts, s.id, nl.hist_len)

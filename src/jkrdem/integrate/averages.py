@@ -190,6 +190,7 @@ class AveTime(Averaging):
     ``file`` (``append``: after what the file holds): a header of ``#`` lines, then at every
     Nfreq step ``step v1 v2 ...`` (mode vector: ``step rows`` and one line ``row v1 v2 ...``
     per row), ``format`` (default ``%g``) each."""
+    reads_global_state = True
 
     style = "ave/time"
 

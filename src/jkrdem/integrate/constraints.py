@@ -65,6 +65,7 @@ class Freeze(Fix):
     LAMMPS does: a frozen particle keeps the velocity and spin it had (usually zero) and the
     integrator moves it at that velocity. ``f_ID[1..3]``: the total force on the group before
     it was zeroed, at the last force evaluation (force units, extensive)."""
+    reduction = "sum"
 
     adds_force_only = False
     acts_last = True            # it must see every other force of the step

@@ -52,6 +52,7 @@ class FixPrint(Fix):
     that the ``$`` reach the fix unsubstituted (the script substitutes outside quotes only).
     ``screen yes`` (default) prints to the screen and the log; ``file``/``append`` also write
     it to a file, after a first line ``title`` (default ``# Fix print output for fix ID``)."""
+    reads_global_state = True
 
     def __init__(self, id: str, every: int, text: str, *, path: str | None = None,
                  append: bool = False, screen: bool = True, title: str | None = None,

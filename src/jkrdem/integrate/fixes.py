@@ -78,6 +78,17 @@ class Fix:
     def end_of_run(self, sim) -> None:
         """After the last step of a run (summaries)."""
 
+    # over MPI ranks: how this fix's global vector combines the ranks' values ("sum" for sums
+    # over its particles, "max"; None: it is not made from particles), and whether its
+    # end_of_step reads global values (computes, variables: ave/time, print)
+    reduction: str | None = None
+    reads_global_state = False
+
+    def summed_arrays(self) -> list:
+        """Arrays this fix sums over this rank's particles (a mesh's per-triangle forces):
+        summed over the ranks while outputs read them (MPI)."""
+        return []
+
     def needs_all_particles(self, sim) -> bool:
         """Whether this step's ``pre_exchange`` must see every particle, not only this MPI
         rank's (insertion: the same seed places the same particles on any rank count)."""

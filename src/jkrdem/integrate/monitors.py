@@ -17,6 +17,8 @@ class CheckTimestep(Fix):
     particles approaching head-on); a warning when either is above its limit.
     ``f_ID[1]``, ``f_ID[2]``: those fractions; ``f_ID[3]``: the largest distance a particle
     moves in one step over the smallest radius."""
+    reduction = "max"
+    reads_global_state = True
 
     def __init__(self, id: str, every: int, rayleigh_limit: float, hertz_limit: float,
                  warn: bool = True, group: str = "all"):

@@ -105,6 +105,7 @@ def planar_normal(vertices: np.ndarray, normals: np.ndarray) -> np.ndarray | Non
 
 class MassflowMesh(Fix):
     """See the module docstring. ``mesh_fix``: the MeshSurface fix whose triangles count."""
+    reduction = "sum"
 
     def __init__(self, id: str, mesh_fix, group: str = "all", *, vec_side=None,
                  once: bool = False, point_at_outlet=None, inside_out: bool = False,

@@ -219,6 +219,7 @@ class MeshSurface(Fix):
     angle θ] [surface_vel vx vy vz] [surface_ang_vel origin x y z axis ax ay az omega w]``.
     ``stress`` (``mesh/surface/stress``) makes walls record the force on every triangle, so
     the total force and torque (``f_ID[1..6]``) and per-triangle stresses are available."""
+    reduction = "sum"
 
     def __init__(self, id: str, mesh: TriangleMesh, group: str = "all", *, stress: bool = False,
                  reference_point=(0.0, 0.0, 0.0)):
@@ -251,6 +252,10 @@ class MeshSurface(Fix):
 
     # total force and torque of the particles on the mesh: f_ID[1..3] force, [4..6] torque
     extensive = False
+
+    def summed_arrays(self) -> list:
+        m = self.mesh
+        return [m.triangle_force, m.triangle_torque] if self.stress else []
 
     def compute_vector(self, sim) -> np.ndarray:
         if not self.stress:
