@@ -514,8 +514,9 @@ class Simulation:
                 report.end_of_run_checks(self)
                 for fix in list(self.fixes.values()):
                     fix.end_of_run(self)
-            for out in list(self.outputs.values()) if self.writes_output else ():
-                out.end_run(self)
+            for out in list(self.outputs.values()):
+                if self.writes_output or getattr(out, "per_rank", False):
+                    out.end_run(self)
             if steps:
                 report.run_summary(self, steps, time.perf_counter() - start)
             self._resume = ResumePoint.now(self) if self.domain is None else None
@@ -534,9 +535,19 @@ class Simulation:
             for out in list(self.outputs.values()):
                 out.start_run(self)
             return
-        with self.domain.global_view(self):
-            for out in list(self.outputs.values()) if self.writes_output else ():
-                out.start_run(self)
+        self._write_outputs(list(self.outputs.values()), "start_run")
+
+    def _write_outputs(self, outputs: list, what: str) -> None:
+        """Over MPI: a per-rank dump (``%`` in its name) writes this rank's particles; rank 0
+        writes the others from every particle (``Domain.global_view``)."""
+        own = [out for out in outputs if getattr(out, "per_rank", False)]
+        for out in own:
+            getattr(out, what)(self)
+        gathered = [out for out in outputs if not getattr(out, "per_rank", False)]
+        if gathered:
+            with self.domain.global_view(self):
+                for out in gathered if self.writes_output else ():
+                    getattr(out, what)(self)
 
     def _make_pending_kick(self) -> None:
         if self.kick_pending:
@@ -548,6 +559,8 @@ class Simulation:
         """A dump or thermo output: ``start_run``/``write``/``end_run``/``close``, ``every``."""
         if output_id in self.outputs:
             self.remove_output(output_id)
+        if self.comm is not None and hasattr(output, "rank"):
+            output.rank = self.comm.Get_rank()
         self.outputs[output_id] = output
         self._next_output = None
 
@@ -825,10 +838,8 @@ class Simulation:
             if domain is None:
                 for out in due:
                     out.write(self)
-            elif due:
-                with domain.global_view(self):
-                    for out in due if self.writes_output else ():
-                        out.write(self)
+            else:
+                self._write_outputs(due, "write")
 
     def _output_step(self) -> int:
         """The next step at which some dump or thermo output writes."""

@@ -88,7 +88,7 @@ def script(name: str, variables: dict | None = None):
     runner = ScriptRunner(sim, {k: [str(v)] for k, v in variables.items()})
     os.chdir(os.environ.get("JKRDEM_CASE_DIR", HERE / "scripts"))
     runner.run_file(f"in.{name}")
-    extra = {}
+    extra = {"contacts": sim.contact_stats()["contacts"]}
     if os.path.exists("print.txt") and sim.writes_output:
         extra["printed"] = np.loadtxt("print.txt", ndmin=2)
         os.remove("print.txt")

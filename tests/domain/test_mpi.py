@@ -109,14 +109,20 @@ def test_insertion_is_independent_of_the_rank_count(workdir, case):
     assert int(one["n"]) == int(two["n"]) > 0
 
 
-def test_restart_written_on_two_ranks_continues_on_one(workdir):
-    cont2 = _run("restart_write", workdir / "rw.npz", 2, workdir)     # writes pack.restart
+@pytest.mark.parametrize("writers", [2, 4])
+def test_restart_written_on_n_ranks_continues_on_one_and_two(workdir, writers):
+    """One restart file whatever the rank count: written on 2 (or 4, a 2 x 2 grid) ranks from
+    a settled pack with contacts, read on 1 and on 2: 100 more steps agree with the writers'
+    own 100 (contact history, wall history and the insertion's schedule came through)."""
+    cont = _run("restart_write", workdir / "rw.npz", writers, workdir)   # writes pack.restart
     cont1 = _run("restart_read", workdir / "rr1.npz", 1, workdir)
-    cont2b = _run("restart_read", workdir / "rr2.npz", 2, workdir)
-    size = float(np.max(cont2["box"][1] - cont2["box"][0]))
-    assert np.array_equal(cont2["ids"], cont1["ids"])
+    cont2 = _run("restart_read", workdir / "rr2.npz", 2, workdir)
+    size = float(np.max(cont["box"][1] - cont["box"][0]))
+    assert int(cont["step"]) == int(cont1["step"]) == int(cont2["step"]) == 2800
+    assert np.array_equal(cont["ids"], cont1["ids"]) and np.array_equal(cont["ids"], cont2["ids"])
+    assert np.abs(cont["x"] - cont1["x"]).max() <= TOL * size
     assert np.abs(cont2["x"] - cont1["x"]).max() <= TOL * size
-    assert np.abs(cont2b["x"] - cont1["x"]).max() <= TOL * size
+    assert int(cont1["contacts"]) > 100
 
 
 def _jkrdem_on_two_ranks(script: str, cwd: Path) -> subprocess.CompletedProcess:
@@ -159,3 +165,24 @@ def test_a_particle_leaving_the_box_on_one_rank_stops_them_all(workdir):
     assert proc.returncode != 0
     assert "particle 2 left the fixed boundary along x" in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_dumps_gathered_in_one_file_or_one_per_rank(workdir):
+    """``pack_*.txt``: one file per snapshot with every particle sorted by id, the same on 1
+    and 2 ranks; ``pack_%_*.txt``: each rank writes its own particles (% → rank), which
+    together are the same particles."""
+    from jkrdem.io.dump_read import read_dump
+    for f in workdir.glob("pack_*.txt"):
+        f.unlink()
+    _run("pack", workdir / "p1.npz", 1, workdir)
+    one = read_dump(workdir / "pack_200.txt")
+    assert not (workdir / "pack_1_200.txt").exists()
+    (workdir / "pack_200.txt").rename(workdir / "pack_200_one.txt")
+    _run("pack", workdir / "p2.npz", 2, workdir)
+    two = read_dump(workdir / "pack_200.txt")
+    assert np.array_equal(one.columns["id"], np.sort(one.columns["id"]))
+    assert np.array_equal(one.columns["id"], two.columns["id"])
+    np.testing.assert_allclose(two.columns["x"], one.columns["x"], rtol=0, atol=1e-12)
+    parts = [read_dump(workdir / f"pack_{r}_200.txt") for r in (0, 1)]
+    ids = np.sort(np.concatenate([p.columns["id"] for p in parts]))
+    assert np.array_equal(ids, two.columns["id"]) and all(p.columns["id"].size for p in parts)

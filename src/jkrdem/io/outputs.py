@@ -60,7 +60,8 @@ class Dump(Output):
     ``every`` and was not written yet, or, with ``first`` (``dump_modify first yes``), at the start
     of the first run after the dump was defined; then at every step that is a multiple of
     ``every``. A ``*`` in the file name makes one file per snapshot (``*`` → the step number,
-    zero-padded to ``pad`` digits). In ``sim.check_mode`` nothing is written.
+    zero-padded to ``pad`` digits); a ``%`` makes one file per MPI rank. In ``sim.check_mode``
+    nothing is written.
     """
 
     style = ""
@@ -75,6 +76,10 @@ class Dump(Output):
         if not self.filename:
             raise InputError("dump needs a file name")
         self.multifile = "*" in self.filename
+        # ``%`` (LAMMPS' multi-processor files): over MPI each rank writes its own particles
+        # to its own file, % → the rank, with no gathering (huge runs); one process writes 0
+        self.per_rank = "%" in self.filename
+        self.rank = 0
         self.pad = 0
         self.first = False
         self.fsync = False
@@ -90,9 +95,10 @@ class Dump(Output):
         self._every = _positive_int(str(n), "the dump interval N")
 
     def path_for(self, step: int) -> str:
+        name = self.filename.replace("%", str(self.rank)) if self.per_rank else self.filename
         if not self.multifile:
-            return self.filename
-        return self.filename.replace("*", f"{step:0{self.pad}d}", 1)
+            return name
+        return name.replace("*", f"{step:0{self.pad}d}", 1)
 
     # -- dump_modify -------------------------------------------------------------------
     def modify(self, key: str, value: str) -> None:
