@@ -144,12 +144,12 @@ def beds(args, results):
                       " MB per rank", flush=True)
 
 
-def run_jkrdem_ranks(data: str, model: str, steps: int, ranks: int, processors: str) -> dict:
-    """jkrdem on ``ranks`` MPI ranks (one thread each), from the mpich wheel's mpiexec."""
+def run_jkrdem_ranks(ranks: int, argv: list[str]) -> dict:
+    """bench/run_jkrdem.py ARGV on ``ranks`` MPI ranks (one thread each), from the mpich
+    wheel's mpiexec (rank 0 prints the JSON line)."""
     mpiexec = Path(sys.executable).parent / "mpiexec"
     cmd = [str(mpiexec), "-n", str(ranks), sys.executable, str(HERE / "run_jkrdem.py"),
-           "--model", model, "--steps", str(steps), "--threads", "1", "--data", data,
-           "--processors", processors]
+           "--threads", "1", *argv]
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     out = subprocess.run(cmd, capture_output=True, text=True, env=env)
@@ -158,33 +158,59 @@ def run_jkrdem_ranks(data: str, model: str, steps: int, ranks: int, processors: 
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def _summarise(name: str, rows: list, keys) -> dict:
+    summary = {"workload": name, "pairs": rows,
+               **{f"{key}_{stat}": f([r[key] for r in rows]) for key in keys
+                  for stat, f in (("min", min), ("median", statistics.median), ("max", max))}}
+    print(f"{name}: " + "; ".join(
+        f"{key} median {summary[key + '_median']:.2f} ({summary[key + '_min']:.2f}-"
+        f"{summary[key + '_max']:.2f})" for key in keys), flush=True)
+    return summary
+
+
 def mpi(args, results):
-    """jkrdem on 2 MPI ranks against 1 rank and against LAMMPS on 2 ranks (one thread each),
-    A B C A B C ... on the beds of --sizes."""
+    """2 MPI ranks (one thread each), run in turn with what they are compared with:
+    the beds of --sizes on 2 ranks against 1 rank and against LAMMPS on 2 ranks; weak scaling
+    (a 50k bed on 1 rank against a 100k bed of the same tiles on 2 ranks, 1 x 2 x 1 grid); the
+    pour (20k, tall box: 1 x 1 x 2 grid) on 2 ranks with fix balance against 1 rank."""
+    steps = args.steps or 2000
     for model in args.models:
         for size in args.sizes:
             data = str(DATA_DIR / SIZES[size])
             warm_up(model, data)
             rows = []
             for k in range(args.pairs):
-                one = run_jkrdem(data, model, args.steps or 2000, 1)
-                two = run_jkrdem_ranks(data, model, args.steps or 2000, 2, "2 1 1")
-                lmp = run_lammps(data, model, args.steps or 2000, 2)
+                one = run_jkrdem(data, model, steps, 1)
+                two = run_jkrdem_ranks(2, ["--model", model, "--steps", str(steps), "--data",
+                                           data, "--processors", "2 1 1"])
+                lmp = run_lammps(data, model, steps, 2)
                 rows.append({"one": one, "two": two, "lammps2": lmp,
                              "speedup": two["pps"] / one["pps"],
                              "vs_lammps": two["pps"] / lmp["pps"]})
                 print(f"  {model}-bed {size} pair {k + 1}: 1 rank {one['pps']:.3g}, 2 ranks "
-                      f"{two['pps']:.3g} ({rows[-1]['speedup']:.2f}x), LAMMPS 2 ranks "
-                      f"{lmp['pps']:.3g} (ratio {rows[-1]['vs_lammps']:.2f})", flush=True)
-            summary = {"workload": f"{model}-bed", "size": size, "pairs": rows,
-                       **{f"{key}_{stat}": f([r[key] for r in rows]) for key in
-                          ("speedup", "vs_lammps") for stat, f in
-                          (("min", min), ("median", statistics.median), ("max", max))}}
-            results["mpi"].append(summary)
-            print(f"{model}-bed {size}: 2 ranks / 1 rank median {summary['speedup_median']:.2f} "
-                  f"({summary['speedup_min']:.2f}-{summary['speedup_max']:.2f}); vs LAMMPS 2 ranks "
-                  f"{summary['vs_lammps_median']:.2f} ({summary['vs_lammps_min']:.2f}-"
-                  f"{summary['vs_lammps_max']:.2f})", flush=True)
+                      f"{two['pps']:.3g}, LAMMPS 2 ranks {lmp['pps']:.3g}", flush=True)
+            results["mpi"].append(_summarise(f"{model}-bed-{size}", rows,
+                                             ("speedup", "vs_lammps")))
+    rows = []
+    for k in range(args.pairs):
+        one = run_jkrdem(None, "jkr", steps, 1, tile=(5, 1))
+        two = run_jkrdem_ranks(2, ["--model", "jkr", "--steps", str(steps), "--tile", "5", "2",
+                                   "--processors", "1 2 1"])
+        # per rank the same particles and steps: efficiency = time on 1 / time on 2
+        rows.append({"one": one, "two": two, "efficiency": one["timed_s"] / two["timed_s"]})
+        print(f"  weak scaling pair {k + 1}: 1 x {one['n']} in {one['timed_s']:.3g} s, "
+              f"2 x {two['n'] // 2} in {two['timed_s']:.3g} s", flush=True)
+    results["mpi"].append(_summarise("weak 2 x 50k vs 1 x 50k", rows, ("efficiency",)))
+    rows = []
+    pour_steps = args.pour_steps
+    for k in range(args.pairs):
+        one = run_jkrdem(None, "jkr", pour_steps, 1, workload="pour")
+        two = run_jkrdem_ranks(2, ["--workload", "pour", "--steps", str(pour_steps),
+                                   "--fix", "bal all balance 1000 1.05 shift z 10 1.05"])
+        rows.append({"one": one, "two": two, "speedup": two["pps"] / one["pps"]})
+        print(f"  pour pair {k + 1}: 1 rank {one['pps']:.3g}, 2 ranks with fix balance "
+              f"{two['pps']:.3g}", flush=True)
+    results["mpi"].append(_summarise("pour with fix balance", rows, ("speedup",)))
 
 
 def pour(args, results):
@@ -423,7 +449,8 @@ def main(argv=None) -> dict:
               "issue10": ("intruder", "psd", "pour", "small", "drum")}.get(args.suite, (args.suite,))
     needs = {"beds": [SIZES[s][:-5] for s in args.sizes], "pour": ["pour-20k"],
              "scaling": ["jkr-bed-100k"], "intruder": ["intruder-20k", "jkr-bed-20k"],
-             "psd": ["psd-20k", "jkr-bed-20k"], "small": ["small-2k"], "drum": ["drum-turning"]}
+             "psd": ["psd-20k", "jkr-bed-20k"], "small": ["small-2k"], "drum": ["drum-turning"],
+             "mpi": [SIZES[s][:-5] for s in args.sizes] + ["pour-20k"]}
     make_data.main(["--only", "jkr-bed-10k", *(f for name in suites for f in needs.get(name, ()))])
     results = {"machine": machine(), "args": {k: str(v) for k, v in vars(args).items()},
                "beds": [], "pour": [], "scaling": [], "mesh": [], "intruder": [], "psd": [],

@@ -37,6 +37,8 @@ def main() -> None:
     p.add_argument("--threads", type=int)
     p.add_argument("--spawned", type=float, help="time.time() when the parent started us")
     p.add_argument("--processors", help="'Px Py Pz' of an MPI run (default: jkrdem's choice)")
+    p.add_argument("--fix", action="append", default=[],
+                   help="'ID group style args' added before the run (fix balance ...)")
     a = p.parse_args()
     if a.workload:
         sim = build_workload(a.workload, threads=a.threads, neighbor=a.neighbor)
@@ -50,6 +52,8 @@ def main() -> None:
         sim = build(data, a.model, threads=a.threads)
     if a.processors:
         sim.command(f"processors {a.processors}")
+    for words in a.fix:
+        sim.command(f"fix {words}")
     rss_before = peak_rss_mb()
     sim.run(0)
     first_step = time.time()

@@ -890,6 +890,8 @@ class Simulation:
         if rows.size and (rows[0] < 0 or rows[-1] >= s.n):
             raise InputError(f"particle rows must be within 0..{s.n - 1}")
         self.neighbor.forget(s.id[rows])
+        if self.domain is not None and self.domain.view is not None:
+            self.domain.forget(s.id[rows])      # other ranks hold their contacts too
         s.remove(rows)
         if compress:
             old_ids = s.renumber()

@@ -89,6 +89,8 @@ def script(name: str, variables: dict | None = None):
     os.chdir(os.environ.get("JKRDEM_CASE_DIR", HERE / "scripts"))
     runner.run_file(f"in.{name}")
     extra = {"contacts": sim.contact_stats()["contacts"]}
+    if "flow" in sim.fixes:           # massflow/mesh: particles through the outlet, deleted
+        extra["deleted"] = sim.fixes["flow"].compute_vector(sim)[5]
     if os.path.exists("print.txt") and sim.writes_output:
         extra["printed"] = np.loadtxt("print.txt", ndmin=2)
         os.remove("print.txt")
@@ -103,7 +105,8 @@ CASES = {"bed": bed, "neck": neck,
          "drum_settle": lambda: script("drum_settle"),
          "drum": lambda: script("drum"),
          "pack": lambda: script("pack"),
-         "stream": lambda: script("stream")}
+         "stream": lambda: script("stream"),
+         "outlet": lambda: script("outlet")}
 
 
 def main() -> None:

@@ -109,6 +109,14 @@ def test_insertion_is_independent_of_the_rank_count(workdir, case):
     assert int(one["n"]) == int(two["n"]) > 0
 
 
+def test_outlet_deletes_the_same_particles_on_any_rank_count(workdir):
+    """Particles that fall through a massflow/mesh outlet are deleted (with their contacts, on
+    every rank that held them) and counted: the total, read after the run, is the ranks' sum."""
+    one, two = _compare("outlet", workdir)
+    assert int(one["n"]) == int(two["n"])
+    assert float(one["deleted"]) == float(two["deleted"]) > 10
+
+
 @pytest.mark.parametrize("writers", [2, 4])
 def test_restart_written_on_n_ranks_continues_on_one_and_two(workdir, writers):
     """One restart file whatever the rank count: written on 2 (or 4, a 2 x 2 grid) ranks from

@@ -52,6 +52,8 @@ class Domain:
         self._state_layout = -1
         self._view_layout = 0
         self._sorted_at = -(1 << 62)
+        self._deleted: list[np.ndarray] = []
+        self._frozen: dict[str, np.ndarray] = {}   # fix vectors reduced at the last run's end
         self.ghost_count = 0
         self.migrated = 0
         self.builds = 0
@@ -84,6 +86,10 @@ class Domain:
         cuts = [given[a] if a in given and len(given[a]) == p + 1
                 else np.linspace(0.0, 1.0, p + 1) for a, p in enumerate(shape)]
         self.grid = Grid(shape, box.lo, box.hi, box.periodic, cuts)
+        for fix_id in self._frozen:          # each rank's own sums again (global_view adds)
+            if fix_id in sim.fixes:
+                vars(sim.fixes[fix_id]).pop("compute_vector", None)
+        self._frozen = {}
         nl = sim.neighbor
         self._pending = nl.contacts_by_id()
         s = sim.state
@@ -111,6 +117,14 @@ class Domain:
         self._state_layout = -1
         # the next run starts from this run's cuts (moved by fix balance, as LAMMPS keeps them)
         sim.processor_cuts = dict(enumerate(c.copy() for c in self.grid.cuts))
+        # between runs a fix's global vector (f_ID in print, variables) is the ranks' total
+        for fix in sim.fixes.values():
+            for arr in fix.summed_arrays():
+                if arr.dtype == np.float64 and arr.size:
+                    self.comm.Allreduce(arr.copy(), arr, op=self._mpi.SUM)
+        self._frozen = self._reduce_fix_vectors(sim)
+        for fix_id, values in self._frozen.items():
+            sim.fixes[fix_id].compute_vector = lambda _sim, v=values: v.copy()
 
     @contextmanager
     def replicated(self, sim):
@@ -184,6 +198,11 @@ class Domain:
         return sim.neighbor.contacts_by_id()
 
     # -- a step -----------------------------------------------------------------------------
+    def forget(self, ids: np.ndarray) -> None:
+        """Particles deleted in the run (an outlet): at the next build every rank drops their
+        contacts (a ghost copy elsewhere held them too)."""
+        self._deleted.append(np.asarray(ids, dtype=np.int64).copy())
+
     def needs_rebuild(self, sim) -> bool:
         """One rank's particles moved too far, or its rows changed: all rebuild."""
         s = sim.state
@@ -205,6 +224,14 @@ class Domain:
         parts = [contacts] + self._migrate(s, contacts)
         self._sort_when_due(s, nl, sim.step)
         contacts = merge_contacts(parts, s.id, nl.hist_len)
+        deleted = self.comm.allgather(np.concatenate(self._deleted) if self._deleted
+                                      else np.zeros(0, dtype=np.int64))
+        self._deleted = []
+        deleted = np.concatenate(deleted)
+        if deleted.size and contacts[0].size:
+            a, b = key_ids(contacts[0])
+            keep = ~(np.isin(a, deleted) | np.isin(b, deleted))
+            contacts = tuple(c[keep] for c in contacts)
         # the same reach and ghost cutoff on every rank (the rows changed on some ranks only)
         r_max = self.max(float(s.radius.max()) if s.n else 0.0)
         nl.reach = sim.pair.reach(r_max) if sim.pair is not None else 0.0
