@@ -901,9 +901,14 @@ class Simulation:
         return int(rows.size)
 
     def contact_stats(self) -> dict:
-        """Contacts of the current list: count, mean coordination, contacts in the JKR neck."""
+        """Contacts of the current list: count, mean coordination, contacts in the JKR neck
+        (over MPI during a run: the ranks' totals, as ``Domain.global_view`` counted them for
+        the outputs; no per-particle counts)."""
         s = self.state
         nl = self.neighbor
+        domain = self.domain
+        if domain is not None and domain.view is not None:     # in a run over MPI ranks
+            return domain.contact_totals(self)
         if not nl.describes(s):     # particles added or removed since the list was built
             return {"contacts": 0, "coordination": 0.0, "neck_contacts": 0,
                     "per_particle": np.zeros(s.n, dtype=np.int64)}

@@ -37,7 +37,7 @@ class PullApart(Fix):
 
 def bed(sim_steps=STEPS):
     from workloads import SHIPPED_10K, build
-    sim = build(SHIPPED_10K, "jkr", threads=1)
+    sim = build(SHIPPED_10K, "jkr", threads=int(os.environ.get("THREADS", 1)))
     rng = np.random.default_rng(1)
     sim.state.v[:] += rng.normal(0.0, 0.05, sim.state.v.shape)
     extra = {}
@@ -118,6 +118,7 @@ def main() -> None:
                  omega=sim.extract("omega"), image=sim.extract("image"),
                  box=np.array([sim.box.lo, sim.box.hi]), step=sim.step,
                  ranks=1 if sim.comm is None else sim.comm.Get_size(), n=s.n,
+                 threads=sim.threads_now,
                  **{k: np.asarray(v) for k, v in extra.items()})
 
 

@@ -81,6 +81,14 @@ def test_jkr_bed_10k(workdir, balance):
         assert int(one["balances"]) == 0
 
 
+def test_ranks_by_threads(workdir):
+    """2 ranks x 2 threads each (``--threads`` per rank) against 1 process of 2 threads."""
+    if not workloads.SHIPPED_10K.exists():
+        pytest.fail(f"the benchmark bed {workloads.SHIPPED_10K} is missing")
+    one, two = _compare("bed", workdir, {"THREADS": "2", "NUMBA_NUM_THREADS": "2"})
+    assert int(two["threads"]) == 2
+
+
 def test_neck_pair_crosses_subdomain_boundaries_1000_times(workdir):
     one, two = _compare("neck", workdir)
     for r in (one, two):
@@ -95,10 +103,11 @@ def test_bonded_agglomerate_moves_across_boundaries(workdir):
 
 def test_rotating_drum_with_moving_mesh(workdir):
     """Also what fix print writes during the run: the mesh force (summed over the ranks), ke,
-    atoms and a reduce compute (evaluated over every particle)."""
+    atoms, a reduce compute (evaluated over every particle) and the contact count."""
     _run("drum_settle", workdir / "settle.npz", 1, workdir)
     one, two = _compare("drum", workdir)
-    assert one["printed"].shape == two["printed"].shape == (5, 4)      # steps 0, 50 ... 200
+    assert one["printed"].shape == two["printed"].shape == (5, 5)      # steps 0, 50 ... 200
+    assert np.all(one["printed"][:, 4] > 100)                            # contacts
     assert np.all(one["printed"][:, 2] == 400)
     np.testing.assert_allclose(two["printed"], one["printed"], rtol=1e-8, atol=1e-14)
 

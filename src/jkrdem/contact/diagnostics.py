@@ -34,6 +34,26 @@ def contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist):
     return per, neck
 
 
+@njit(cache=True)
+def owned_contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist, nlocal):
+    """``contact_counts`` over an MPI rank's list (owned rows first, then ghosts): active
+    contacts of its owned particles, and twice its share of the neck contacts (a pair with a
+    ghost is in two ranks' lists: it counts 1 here, a pair of two owned particles 2)."""
+    contacts = 0
+    neck2 = 0
+    for i in range(nl_start.shape[0] - 1):
+        for k in range(nl_start[i], nl_start[i + 1]):
+            if hist[k, ACTIVE] == 0.0:
+                continue
+            j = nl_j[k]
+            share = (i < nlocal) + (j < nlocal)
+            contacts += share
+            d2 = _distance_sq(x, i, j, shifts[nl_image[k]])
+            if np.sqrt(d2) > radius[i] + radius[j]:
+                neck2 += share
+    return contacts, neck2
+
+
 # an overlap this deep is no settled contact (a JKR or Hertz bed rests at well under 1 % of
 # the radius): the run starts with a burst of elastic energy
 DEEP_OVERLAP = 0.1

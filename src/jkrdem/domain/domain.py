@@ -54,6 +54,7 @@ class Domain:
         self._sorted_at = -(1 << 62)
         self._deleted: list[np.ndarray] = []
         self._frozen: dict[str, np.ndarray] = {}   # fix vectors reduced at the last run's end
+        self._contacts: dict | None = None          # contact totals of the last global view
         self.ghost_count = 0
         self.migrated = 0
         self.builds = 0
@@ -86,6 +87,7 @@ class Domain:
         cuts = [given[a] if a in given and len(given[a]) == p + 1
                 else np.linspace(0.0, 1.0, p + 1) for a, p in enumerate(shape)]
         self.grid = Grid(shape, box.lo, box.hi, box.periodic, cuts)
+        self._contacts = None
         for fix_id in self._frozen:          # each rank's own sums again (global_view adds)
             if fix_id in sim.fixes:
                 vars(sim.fixes[fix_id]).pop("compute_vector", None)
@@ -153,6 +155,7 @@ class Domain:
         for arr, own in summed:
             self.comm.Allreduce(own, arr, op=self._mpi.SUM)
         reduced = self._reduce_fix_vectors(sim)
+        self._contacts = self._count_contacts(sim)
         parts = self.comm.allgather(_copy_rows(sim.state))
         full = ParticleState(capacity=1)
         for name in sim.state.field_names():
@@ -160,6 +163,7 @@ class Domain:
                 full.add_field(name, *sim.state.field_spec(name))
         _replace_rows(full, parts)
         full.next_id = sim.state.next_id
+        full.layout_version = -1            # no list describes these rows
         saved = sim.state
         sim.state = full
         for fix_id, values in reduced.items():
@@ -172,6 +176,25 @@ class Domain:
                 arr[...] = own
             for fix_id in reduced:
                 vars(sim.fixes[fix_id]).pop("compute_vector", None)
+
+    def contact_totals(self, sim) -> dict:
+        """The contact statistics the last ``global_view`` counted (every rank took part)."""
+        return self._contacts if self._contacts is not None else self._count_contacts(sim)
+
+    def _count_contacts(self, sim) -> dict:
+        from ..contact.diagnostics import owned_contact_counts
+        nl, v = sim.neighbor, self.view
+        if v is None or sim.pair is None:
+            ends = neck2 = 0
+        else:
+            ends, neck2 = owned_contact_counts(v.x, v.radius, nl.start, nl.j, nl.image,
+                                               nl.shifts, nl.hist, v.nlocal)
+        local = np.array([ends, neck2, 0 if v is None else v.nlocal], dtype=np.int64)
+        total = np.empty_like(local)
+        self.comm.Allreduce(local, total, op=self._mpi.SUM)
+        contacts, neck, n = int(total[0]) // 2, int(total[1]) // 2, int(total[2])
+        return {"contacts": contacts, "coordination": 2.0 * contacts / n if n else 0.0,
+                "neck_contacts": neck, "per_particle": None}
 
     def _reduce_fix_vectors(self, sim) -> dict[str, np.ndarray]:
         from ..core.errors import JkrdemError
