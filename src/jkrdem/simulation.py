@@ -673,39 +673,9 @@ class Simulation:
     def balance(self, axes: str, thresh: float = 1.0, uniform: bool = False) -> None:
         """``balance``: move the cuts between MPI subdomains along ``axes`` so that each slab
         holds the same number of particles (``uniform``: equal slabs again); nothing when the
-        imbalance (largest count / mean) is already within ``thresh``. Every rank holds every
-        particle between runs, so each computes the same cuts."""
-        if self.comm is None:
-            self.warn("balance has no effect on one process")
-            return
-        from .domain.grid import Grid, choose_shape
-        box = self.box
-        if box is None:
-            raise InputError("balance needs the box", command="balance")
-        shape = choose_shape(self.comm.Get_size(), box.length, self.processors)
-        cuts = dict(self.processor_cuts)
-        x = self.state.x
-        before = Grid(shape, box.lo, box.hi, box.periodic,
-                      [cuts.get(a, np.linspace(0, 1, p + 1)) for a, p in enumerate(shape)])
-        imbalance = _imbalance(before.owner(x), before.size) if self.state.n else 1.0
-        if not uniform and imbalance <= thresh:
-            self.log(f"balance: imbalance {imbalance:.3f} within {thresh:g}; cuts kept")
-            return
-        for ax in ("xyz".index(c) for c in axes):
-            if uniform or self.state.n == 0:
-                cuts.pop(ax, None)
-                continue
-            frac = (x[:, ax] - box.lo[ax]) / box.length[ax]
-            if box.periodic[ax]:
-                frac = frac - np.floor(frac)
-            inner = np.quantile(frac, np.arange(1, shape[ax]) / shape[ax])
-            cuts[ax] = np.concatenate([[0.0], inner, [1.0]])
-        self.processor_cuts = cuts
-        after = Grid(shape, box.lo, box.hi, box.periodic,
-                     [cuts.get(a, np.linspace(0, 1, p + 1)) for a, p in enumerate(shape)])
-        now = _imbalance(after.owner(x), after.size) if self.state.n else 1.0
-        self.log(f"balance: imbalance {imbalance:.3f} -> {now:.3f} (largest subdomain count / "
-                 f"mean) on the {after.describe()} grid")
+        imbalance (largest count / mean) is already within ``thresh`` (domain/balance.py)."""
+        from .domain.balance import balance_now
+        balance_now(self, axes, thresh, uniform)
 
     def _warn_deep_overlaps(self) -> None:
         """One warning when particles start far inside each other (or at one point): the run
@@ -916,8 +886,3 @@ class Simulation:
         total = int(per.sum() // 2)
         return {"contacts": total, "coordination": float(per.mean()) if s.n else 0.0,
                 "neck_contacts": int(neck), "per_particle": per}
-
-
-def _imbalance(owner: np.ndarray, ranks: int) -> float:
-    counts = np.bincount(owner, minlength=ranks)
-    return float(counts.max() / max(counts.mean(), 1e-300))

@@ -4,7 +4,7 @@ more than ``thresh`` times the mean number of particles, the cuts along ``dims``
 particle-count quantiles. Each rank bins its particles along the axis (4096 bins), the bins are
 summed over the ranks, and every rank reads the same cuts off the summed histogram; the build
 that follows moves the particles to their new ranks. On one process it does nothing (it says
-so once)."""
+so once). ``balance_now`` is the ``balance`` command between runs."""
 from __future__ import annotations
 
 import numpy as np
@@ -69,3 +69,48 @@ def rebalance(domain, sim, fix: FixBalance) -> None:
         inner = np.interp(targets, cdf, edges)
         grid.cuts[ax] = np.concatenate([[0.0], inner, [1.0]])
     fix.balances += 1
+
+
+def balance_now(sim, axes: str, thresh: float, uniform: bool) -> None:
+    """The ``balance`` command: between runs every rank holds every particle, so each computes
+    the same cuts, at the exact count quantiles, into ``sim.processor_cuts``."""
+    if sim.comm is None:
+        sim.warn("balance has no effect on one process")
+        return
+    from .grid import Grid, choose_shape
+    box = sim.box
+    if box is None:
+        raise InputError("balance needs the box", command="balance")
+    shape = choose_shape(sim.comm.Get_size(), box.length, sim.processors)
+    cuts = dict(sim.processor_cuts)
+    x = sim.state.x
+
+    def grid() -> Grid:
+        return Grid(shape, box.lo, box.hi, box.periodic,
+                    [cuts[a] if a in cuts and len(cuts[a]) == p + 1 else np.linspace(0, 1, p + 1)
+                     for a, p in enumerate(shape)])
+
+    before = _imbalance(grid(), x)
+    if not uniform and before <= thresh:
+        sim.log(f"balance: imbalance {before:.3f} within {thresh:g}; cuts kept")
+        return
+    for ax in ("xyz".index(c) for c in axes):
+        if uniform or sim.state.n == 0:
+            cuts.pop(ax, None)
+            continue
+        frac = (x[:, ax] - box.lo[ax]) / box.length[ax]
+        if box.periodic[ax]:
+            frac = frac - np.floor(frac)
+        inner = np.quantile(frac, np.arange(1, shape[ax]) / shape[ax])
+        cuts[ax] = np.concatenate([[0.0], inner, [1.0]])
+    sim.processor_cuts = cuts
+    after = grid()
+    sim.log(f"balance: imbalance {before:.3f} -> {_imbalance(after, x):.3f} (largest subdomain "
+            f"count / mean) on the {after.describe()} grid")
+
+
+def _imbalance(grid, x: np.ndarray) -> float:
+    if x.shape[0] == 0:
+        return 1.0
+    counts = np.bincount(grid.owner(x), minlength=grid.size)
+    return float(counts.max() / counts.mean())

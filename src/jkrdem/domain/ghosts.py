@@ -3,8 +3,8 @@
 They live in the rows just past the owned ones, in the state's own buffers
 (:meth:`ParticleState.with_extra_rows`), so the contact kernel reads owned and ghost rows as
 one set of arrays without a copy of the owned ones. The list over that set keeps every pair
-with at least one owned particle (``neighbor.owned.drop_ghost_pairs``): a pair of an owned and a ghost
-particle is computed on both ranks, each keeping the force on its own particle (LAMMPS'
+with at least one owned particle (``neighbor.owned.drop_ghost_pairs``): a pair of an owned and
+a ghost particle is computed on both ranks, each keeping the force on its own particle (LAMMPS'
 ``newton off`` across subdomains), so no force is sent back.
 """
 from __future__ import annotations

@@ -33,10 +33,9 @@ def choose_shape(nranks: int, length, fixed=(None, None, None)) -> tuple[int, in
         if area < best_area * (1.0 - 1e-12):
             best, best_area = shape, area
     if best is None:
-        raise InputError(f"processors {' '.join('*' if f is None else str(f) for f in fixed)}: "
-                         f"no grid of that shape has {nranks} ranks",
-                         token=" ".join('*' if f is None else str(f) for f in fixed),
-                         command="processors")
+        given = " ".join("*" if f is None else str(f) for f in fixed)
+        raise InputError(f"processors {given}: no grid of that shape has {nranks} ranks",
+                         token=given, command="processors")
     return best
 
 
@@ -108,8 +107,8 @@ class Grid:
                     continue
                 d = _interval_distance(x[:, a], lo[a], hi[a])
                 if self.periodic[a]:
-                    d = np.minimum(d, np.minimum(_interval_distance(x[:, a] + length[a], lo[a], hi[a]),
-                                                 _interval_distance(x[:, a] - length[a], lo[a], hi[a])))
+                    for shift in (length[a], -length[a]):
+                        d = np.minimum(d, _interval_distance(x[:, a] + shift, lo[a], hi[a]))
                 near &= d <= cutoff
             out.append(np.flatnonzero(near))
         return out
