@@ -203,3 +203,19 @@ def test_dumps_gathered_in_one_file_or_one_per_rank(workdir):
     parts = [read_dump(workdir / f"pack_{r}_200.txt") for r in (0, 1)]
     ids = np.sort(np.concatenate([p.columns["id"] for p in parts]))
     assert np.array_equal(ids, two.columns["id"]) and all(p.columns["id"].size for p in parts)
+
+
+def test_np_option_starts_mpiexec(workdir):
+    """``jkrdem run --np 2``: the same command under the mpich wheel's mpiexec; the summary
+    names the ranks, as LAMMPS does."""
+    path = workdir / "in.np"
+    path.write_text(_BOX + "create_atoms 1 single 0.002 0.005 0.005 units box\n"
+                    "create_atoms 1 single 0.008 0.005 0.005 units box\n"
+                    "set atom * diameter 0.001 density 2500\nrun 20\n")
+    env = {k: v for k, v in os.environ.items() if k != "PMI_SIZE"}
+    proc = subprocess.run([sys.executable, "-m", "jkrdem", "run", "--np", "2", str(path),
+                           "--log", "none"], cwd=workdir, env=env, capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "Loop time of" in proc.stdout and "on 2 ranks x 1 thread(s) for 20 steps" in proc.stdout
+    assert proc.stdout.count("Loop time of") == 1          # rank 0 speaks for both
