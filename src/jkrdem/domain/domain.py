@@ -26,7 +26,8 @@ import numpy as np
 from ..core.state import ParticleState
 from ..neighbor import cells
 from .balance import FixBalance, rebalance
-from .ghosts import FORWARD, GHOST_FIELDS, GhostedView, key_ids, merge_contacts, parts_empty
+from . import kernels
+from .ghosts import GHOST_FIELDS, GhostedView, key_ids, merge_contacts, parts_empty
 from .grid import Grid, choose_shape
 
 _TAG_FORWARD = 71
@@ -55,6 +56,8 @@ class Domain:
         self._deleted: list[np.ndarray] = []
         self._frozen: dict[str, np.ndarray] = {}   # fix vectors reduced at the last run's end
         self._contacts: dict | None = None          # contact totals of the last global view
+        self._flag, self._flag_out = np.zeros(1, np.int64), np.zeros(1, np.int64)
+        self._value, self._value_out = np.zeros(1), np.zeros(1)
         self.ghost_count = 0
         self.migrated = 0
         self.builds = 0
@@ -75,7 +78,15 @@ class Domain:
         return self.comm.allreduce(value, op=self._mpi.SUM)
 
     def any(self, flag: bool) -> bool:
-        return bool(self.comm.allreduce(bool(flag), op=self._mpi.LOR))
+        """Whether any rank's ``flag`` is set (a buffer reduction: it is called every step)."""
+        self._flag[0] = 1 if flag else 0
+        self.comm.Allreduce(self._flag, self._flag_out, op=self._mpi.MAX)
+        return bool(self._flag_out[0])
+
+    def _max_buffered(self, value: float) -> float:
+        self._value[0] = value
+        self.comm.Allreduce(self._value, self._value_out, op=self._mpi.MAX)
+        return float(self._value_out[0])
 
     # -- a run's start and end ---------------------------------------------------------------
     def start_run(self, sim) -> None:
@@ -226,6 +237,11 @@ class Domain:
         contacts (a ghost copy elsewhere held them too)."""
         self._deleted.append(np.asarray(ids, dtype=np.int64).copy())
 
+    def rows_as_built(self, s) -> bool:
+        """Whether the owned rows are those the list was built over (no insertion, deletion
+        or migration since): then its first rows' reference places are theirs."""
+        return self.view is not None and s.layout_version == self._state_layout
+
     def needs_rebuild(self, sim) -> bool:
         """One rank's particles moved too far, or its rows changed: all rebuild."""
         s = sim.state
@@ -244,19 +260,15 @@ class Domain:
         for fix in sim.fixes.values():
             if isinstance(fix, FixBalance) and fix.due(sim.step):
                 rebalance(self, sim, fix)
-        parts = [contacts] + self._migrate(s, contacts)
+        received, deleted = self._migrate(s, contacts)
         self._sort_when_due(s, nl, sim.step)
-        contacts = merge_contacts(parts, s.id, nl.hist_len)
-        deleted = self.comm.allgather(np.concatenate(self._deleted) if self._deleted
-                                      else np.zeros(0, dtype=np.int64))
-        self._deleted = []
-        deleted = np.concatenate(deleted)
+        contacts = merge_contacts([contacts] + received, s.id, nl.hist_len)
         if deleted.size and contacts[0].size:
             a, b = key_ids(contacts[0])
             keep = ~(np.isin(a, deleted) | np.isin(b, deleted))
             contacts = tuple(c[keep] for c in contacts)
         # the same reach and ghost cutoff on every rank (the rows changed on some ranks only)
-        r_max = self.max(float(s.radius.max()) if s.n else 0.0)
+        r_max = self._max_buffered(float(s.radius.max()) if s.n else 0.0)
         nl.reach = sim.pair.reach(r_max) if sim.pair is not None else 0.0
         self.cutoff = 2.0 * r_max + nl.reach + nl.skin
         ghosts = self._borders(s)
@@ -270,28 +282,33 @@ class Domain:
         self._state_layout = sim._layout_seen = s.layout_version
         self.builds += 1
 
-    def _migrate(self, s, contacts) -> list:
-        """Owned particles outside the brick go to their owner, with their contacts."""
+    def _migrate(self, s, contacts) -> tuple[list, np.ndarray]:
+        """Owned particles outside the brick go to their owner, with their contacts; the ids
+        deleted here since the last build go to every rank. Returns the contacts received and
+        every rank's deleted ids."""
         dest = self.grid.owner(s.x)
         leaving = dest != self.rank
-        sends = [None] * self.size
+        deleted = (np.concatenate(self._deleted) if self._deleted
+                   else np.zeros(0, dtype=np.int64))
+        self._deleted = []
+        sends = [(None, None, deleted)] * self.size
         if leaving.any():
             a, b = key_ids(contacts[0])
             for r in np.unique(dest[leaving]):
                 rows = np.flatnonzero(dest == r)
                 ids = s.id[rows]
                 sel = np.isin(a, ids) | np.isin(b, ids)
-                sends[int(r)] = (_copy_rows(s, rows), tuple(c[sel] for c in contacts))
+                sends[int(r)] = (_copy_rows(s, rows), tuple(c[sel] for c in contacts), deleted)
         received = self.comm.alltoall(sends)
         if leaving.any():
             s.remove(np.flatnonzero(leaving))
         parts = []
-        for item in received:
-            if item is not None:
-                s.append_rows(item[0])
-                parts.append(item[1])
-                self.migrated += int(item[0]["id"].shape[0])
-        return parts
+        for rows, their_contacts, _ in received:
+            if rows is not None:
+                s.append_rows(rows)
+                parts.append(their_contacts)
+                self.migrated += int(rows["id"].shape[0])
+        return parts, np.concatenate([item[2] for item in received])
 
     def _sort_when_due(self, s, nl, step: int) -> None:
         """Owned rows in cell order every ``sort_every`` steps (LAMMPS ``atom_modify sort``):
@@ -338,18 +355,14 @@ class Domain:
             keep.append((buf, offset, count))
             requests.append(self.comm.Irecv(buf, source=r, tag=_TAG_FORWARD))
         for r, rows in self._send:
-            buf = np.empty((rows.size, _WIDTH))
-            for k, name in enumerate(FORWARD):
-                buf[:, 3 * k:3 * k + 3] = getattr(view, name)[rows]
+            buf = kernels.pack_motion(view.x, view.v, view.omega, rows)
             keep.append((buf, 0, 0))
             requests.append(self.comm.Isend(buf, dest=r, tag=_TAG_FORWARD))
         MPI.Request.Waitall(requests)
         base = view.nlocal
         for buf, offset, count in keep:
             if count:
-                rows = slice(base + offset, base + offset + count)
-                for k, name in enumerate(FORWARD):
-                    getattr(view, name)[rows] = buf[:, 3 * k:3 * k + 3]
+                kernels.unpack_motion(view.x, view.v, view.omega, base + offset, buf)
                 self.forward_values += buf.size
 
     def describe(self, threads: int) -> str:

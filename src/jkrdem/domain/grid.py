@@ -15,6 +15,7 @@ from itertools import product
 import numpy as np
 
 from ..core.errors import InputError
+from . import kernels
 
 
 def choose_shape(nranks: int, length, fixed=(None, None, None)) -> tuple[int, int, int]:
@@ -80,42 +81,22 @@ class Grid:
 
     def owner(self, x: np.ndarray) -> np.ndarray:
         """The rank owning each point of ``x`` (n, 3)."""
-        length = self.hi - self.lo
-        idx = []
-        for a in range(3):
-            frac = (x[:, a] - self.lo[a]) / length[a]
-            if self.periodic[a]:
-                frac = frac - np.floor(frac)
-            k = np.searchsorted(self.cuts[a], frac, side="right") - 1
-            idx.append(np.clip(k, 0, self.shape[a] - 1))
-        return (idx[0] + self.shape[0] * (idx[1] + self.shape[1] * idx[2])).astype(np.int64)
+        cuts = np.concatenate(self.cuts).astype(np.float64)
+        cut_start = np.concatenate([[0], np.cumsum([c.size for c in self.cuts])])
+        return kernels.owners(np.ascontiguousarray(x), self.lo, self.hi - self.lo,
+                              self.periodic, cuts, cut_start.astype(np.int64),
+                              np.array(self.shape, dtype=np.int64))
 
     def ghost_targets(self, x: np.ndarray, me: int, cutoff: float) -> list[np.ndarray]:
         """For each rank, the rows of ``x`` (particles owned by ``me``) within ``cutoff`` of its
         brick along every axis, through periodic images (none for ``me`` itself: its own
         periodic neighbours are found by the list's minimum image)."""
-        length = self.hi - self.lo
-        out = []
-        for r in range(self.size):
-            if r == me:
-                out.append(np.zeros(0, dtype=np.int64))
-                continue
-            lo, hi = self.brick(r)
-            near = np.ones(x.shape[0], dtype=bool)
-            for a in range(3):
-                if np.isinf(lo[a]) and np.isinf(hi[a]):
-                    continue
-                d = _interval_distance(x[:, a], lo[a], hi[a])
-                if self.periodic[a]:
-                    for shift in (length[a], -length[a]):
-                        d = np.minimum(d, _interval_distance(x[:, a] + shift, lo[a], hi[a]))
-                near &= d <= cutoff
-            out.append(np.flatnonzero(near))
-        return out
+        bricks = [self.brick(r) for r in range(self.size)]
+        start, rows = kernels.ghost_rows(np.ascontiguousarray(x),
+                                         np.array([b[0] for b in bricks]),
+                                         np.array([b[1] for b in bricks]), self.hi - self.lo,
+                                         self.periodic, me, float(cutoff))
+        return [rows[start[r]:start[r + 1]] for r in range(self.size)]
 
     def describe(self) -> str:
         return f"{self.shape[0]} x {self.shape[1]} x {self.shape[2]}"
-
-
-def _interval_distance(v: np.ndarray, lo: float, hi: float) -> np.ndarray:
-    return np.maximum(np.maximum(lo - v, v - hi), 0.0)

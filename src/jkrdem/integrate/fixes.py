@@ -153,15 +153,19 @@ class NVESphere(Fix):
             return kernels.initial_integrate, (s.x, s.v, s.omega, s.f, s.torque, s.mass,
                                                s.radius, s.mask, bit, sim.dt)
         nl = sim.neighbor
-        fresh = self._fresh = sim.step_plan.drift_check and nl.x_ref.shape == s.x.shape
+        x_ref = nl.x_ref
+        if sim.domain is not None:
+            x_ref = (self._owned_reference(x_ref, s.n) if sim.domain.rows_as_built(s)
+                     else x_ref[:0])
+        fresh = self._fresh = sim.step_plan.drift_check and x_ref.shape == s.x.shape
         if fresh:
-            ref_lo, ref_hi = self._reference_box(nl.x_ref)
+            ref_lo, ref_hi = self._reference_box(x_ref)
         else:       # displacements not tracked: every particle is checked
             ref_lo, ref_hi = _UNBOUNDED
         plan = sim.step_plan
         return kernels.initial_integrate_check, (
             s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
-            nl.x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
+            x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
             nl.relative, *plan.bounds, ref_lo, ref_hi, sim.kick_pending, plan.gravity,
             plan.gravity_bit)
 
@@ -175,6 +179,14 @@ class NVESphere(Fix):
                                                      plan.gravity, plan.gravity_bit)
         return kernels.final_integrate, (s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask,
                                          bit, sim.dt)
+
+    def _owned_reference(self, x_ref: np.ndarray, n: int) -> np.ndarray:
+        """Over MPI the list's reference places are the owned rows followed by the ghosts: the
+        owned rows (one view per build, so ``_reference_box`` is made once per build too)."""
+        cached = getattr(self, "_owned_ref", None)
+        if cached is None or cached[0] is not x_ref or cached[1].shape[0] != n:
+            self._owned_ref = cached = (x_ref, x_ref[:n] if x_ref.shape[0] >= n else x_ref)
+        return cached[1]
 
     def _reference_box(self, x_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The box of the places at the last list build, padded outwards by far more than the
