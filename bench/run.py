@@ -203,14 +203,15 @@ def mpi(args, results):
     results["mpi"].append(_summarise("weak 2 x 50k vs 1 x 50k", rows, ("efficiency",)))
     rows = []
     pour_steps = args.pour_steps
-    for k in range(args.pairs):
+    for k in range(args.pairs if args.mpi_pour else 0):
         one = run_jkrdem(None, "jkr", pour_steps, 1, workload="pour")
         two = run_jkrdem_ranks(2, ["--workload", "pour", "--steps", str(pour_steps),
                                    "--fix", "bal all balance 1000 1.05 shift z 10 1.05"])
         rows.append({"one": one, "two": two, "speedup": two["pps"] / one["pps"]})
         print(f"  pour pair {k + 1}: 1 rank {one['pps']:.3g}, 2 ranks with fix balance "
               f"{two['pps']:.3g}", flush=True)
-    results["mpi"].append(_summarise("pour with fix balance", rows, ("speedup",)))
+    if rows:
+        results["mpi"].append(_summarise("pour with fix balance", rows, ("speedup",)))
 
 
 def pour(args, results):
@@ -431,6 +432,7 @@ def main(argv=None) -> dict:
                    help="timed steps (default: beds 2000, each workload its own: intruder, psd "
                    "and drum 2000, small 5000; pour: --pour-steps)")
     p.add_argument("--pour-steps", type=int, default=20000)
+    p.add_argument("--mpi-pour", type=int, default=1, help="--suite mpi: 0 leaves out the pour")
     p.add_argument("--scaling-steps", type=int, default=200)
     p.add_argument("--load", type=int, default=0, help="cores to keep busy while measuring")
     p.add_argument("--lammps-neighbor", nargs="+", default=["multi", "bin"],

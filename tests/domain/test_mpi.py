@@ -25,6 +25,7 @@ CASES = HERE / "mpi_cases.py"
 REPO = HERE.parents[1]
 sys.path.insert(0, str(REPO / "bench"))
 import workloads  # noqa: E402
+from helpers import hertz_lines  # noqa: E402
 
 MPIEXEC = shutil.which("mpiexec", path=os.path.dirname(sys.executable)) or shutil.which("mpiexec")
 TOL = 1e-10
@@ -151,19 +152,8 @@ def _jkrdem_on_two_ranks(script: str, cwd: Path) -> subprocess.CompletedProcess:
                           timeout=300)
 
 
-_BOX = """units si
-boundary f f f
-region box block 0 0.01 0 0.01 0 0.01 units box
-create_box 1 box
-fix m1 all property/global youngsModulus peratomtype 1e7
-fix m2 all property/global poissonsRatio peratomtype 0.25
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history
-pair_coeff * *
-fix integrate all nve/sphere
-timestep 1e-6
-"""
+_BOX = ("units si\nboundary f f f\nregion box block 0 0.01 0 0.01 0 0.01 units box\n"
+        "create_box 1 box\n" + hertz_lines() + "fix integrate all nve/sphere\ntimestep 1e-6\n")
 
 
 def test_a_script_mistake_stops_every_rank_with_one_message(workdir):

@@ -148,10 +148,8 @@ def fix_balance(runner, fix_id, group, args):
     if style == "rcb":
         raise InputError("fix balance rcb is not available in jkrdem: the subdomains are bricks "
                          "of a Px x Py x Pz grid; use shift", token="rcb")
-    dims = args[3]
-    if not dims or any(c not in "xyz" for c in dims) or len(set(dims)) != len(dims):
-        raise InputError(f"fix balance shift: dims must be letters of xyz, got '{dims}'",
-                         token=dims)
+    from .setup import balance_dims
+    dims = balance_dims(args[3], "fix balance shift")
     integer(args[4], "fix balance Niter")
     number(args[5], "fix balance stopthresh")
     if args[6:]:

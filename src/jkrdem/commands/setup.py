@@ -144,10 +144,7 @@ def cmd_balance(runner, args):
                          token="rcb")
     if style == "shift":
         expect(args, 5, "balance thresh shift dims Niter stopthresh")
-        dims = args[2]
-        if not dims or any(c not in "xyz" for c in dims) or len(set(dims)) != len(dims):
-            raise InputError(f"balance shift: dims must be letters of xyz, got '{dims}'",
-                             token=dims)
+        dims = balance_dims(args[2], "balance shift")
         integer(args[3], "balance Niter")
         number(args[4], "balance stopthresh")
         runner.sim.balance(dims, thresh)
@@ -157,6 +154,13 @@ def cmd_balance(runner, args):
             raise InputError(f"balance {style}: only 'uniform' is supported (or use shift)",
                              token=args[2])
         runner.sim.balance(style, thresh, uniform=True)
+
+
+def balance_dims(dims: str, what: str) -> str:
+    """The ``dims`` of ``balance``/``fix balance ... shift dims``: distinct letters of xyz."""
+    if not dims or any(c not in "xyz" for c in dims) or len(set(dims)) != len(dims):
+        raise InputError(f"{what}: dims must be letters of xyz, got '{dims}'", token=dims)
+    return dims
 
 
 def cmd_neigh_modify(runner, args):
