@@ -88,6 +88,7 @@ class Simulation:
         self._report_pending = False
         self.step_plan = StepPlan()  # which passes the integrator fuses (integrate/plan.py)
         self.moved_hint = None       # this step's displacement test, when the drift did it
+        self.moved_stats = None      # and its |u|max² and box of displacements (MPI)
         self.bad_hint = None         # bad particles this step, when the drift counted them
         self._hook_cache: dict = {}
         self._next_output = None     # step of the next dump/thermo line (None: work it out)
@@ -666,16 +667,20 @@ class Simulation:
         from .domain.domain import Domain
         if self.domain is None or self.domain.processors != self.processors:
             self.domain = Domain(self.comm, self.processors)
-        self.neighbor.relative = False     # the displacement bound is reduced as a maximum
+        # each rank's drift tests its own displacements by |u|max alone; the box of all
+        # displacements is reduced over the ranks (Domain.needs_rebuild)
+        self.domain.relative = self.neighbor.relative
+        self.neighbor.relative = False
         self.domain.start_run(self)
         self._layout_seen = self.state.layout_version
 
-    def balance(self, axes: str, thresh: float = 1.0, uniform: bool = False) -> None:
+    def balance(self, axes: str, thresh: float = 1.0, uniform: bool = False,
+                weight: tuple[str, float] | None = None) -> None:
         """``balance``: move the cuts between MPI subdomains along ``axes`` so that each slab
         holds the same number of particles (``uniform``: equal slabs again); nothing when the
         imbalance (largest count / mean) is already within ``thresh`` (domain/balance.py)."""
         from .domain.balance import balance_now
-        balance_now(self, axes, thresh, uniform)
+        balance_now(self, axes, thresh, uniform, weight)
 
     def _warn_deep_overlaps(self) -> None:
         """One warning when particles start far inside each other (or at one point): the run
@@ -754,7 +759,7 @@ class Simulation:
             if advice is not None and advice != self.threads_now:
                 numba.set_num_threads(advice)
                 self.threads_now = advice
-        self.moved_hint = self.bad_hint = None
+        self.moved_hint = self.bad_hint = self.moved_stats = None
         for hook in self._hooks("initial_integrate"):
             hook(self)
         domain = self.domain

@@ -41,13 +41,28 @@ def bed(sim_steps=STEPS):
     rng = np.random.default_rng(1)
     sim.state.v[:] += rng.normal(0.0, 0.05, sim.state.v.shape)
     extra = {}
-    if os.environ.get("BALANCE") == "command":
+    balance = os.environ.get("BALANCE")
+    if os.environ.get("CLOUD"):
+        # a sparse cloud above the bed (no pairs): by weight it counts less than by number
+        g = np.stack(np.meshgrid(np.arange(10), np.arange(10), np.arange(4), indexing="ij"),
+                     -1).reshape(-1, 3)
+        sim.add_particles((g + 0.5) * (4.4e-3, 4.4e-3, 4e-3) + (0, 0, 40e-3), radius=1e-3,
+                          density=2500.0)
+    if balance == "command":
         sim.command("balance 1.05 shift xyz 10 1.05")
-    elif os.environ.get("BALANCE") == "fix":
+    elif balance == "command-neigh":
+        sim.run(0)                      # a list to count the pairs in
+        sim.command("balance 1.0 shift z 10 1.0 weight neigh 0.8")
+    elif balance == "fix":
         sim.command("fix bal all balance 50 1.05 shift z 10 1.05")
+    elif balance == "fix-neigh":
+        # at the set-up there is no list yet to weigh by: by count, then by weight at step 50
+        sim.command("fix bal all balance 50 1.01 shift z 10 1.01 weight neigh 0.8")
     sim.run(sim_steps)
     if "bal" in sim.fixes:
         extra = {"imbalance": sim.fixes["bal"].imbalance, "balances": sim.fixes["bal"].balances}
+    if 2 in sim.processor_cuts:
+        extra["cut"] = sim.processor_cuts[2][1]
     return sim, extra
 
 

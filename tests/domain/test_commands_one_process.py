@@ -31,11 +31,24 @@ def test_processors_and_balance_say_they_do_nothing_on_one_process():
     ("fix b all balance 100 1.1 shift zz 10 1.1", "zz"),
     ("fix b all balance 100 0.5 shift z 10 1.1", "0.5"),
     ("processors 2 0 1", "0"),
+    ("fix b all balance 100 1.1 shift z 10 1.1 weight mass 0.5", "mass"),
+    ("fix b all balance 100 1.1 shift z 10 1.1 weight neigh 1.5", "1.5"),
+    ("fix b all balance 100 1.1 shift z 10 1.1 weight neigh", "neigh"),
+    ("fix b all balance 100 1.1 shift z 10 1.1 out bal.txt", "out"),
+    ("balance 1.1 shift z 10 1.1 weight time 0.5", "time"),
 ])
 def test_balance_mistakes_name_the_token(line, token):
     with pytest.raises(InputError) as err:
         _sim().command(line)
     assert err.value.token == token
+
+
+def test_fix_balance_takes_a_weight():
+    sim = _sim()
+    sim.command("fix b all balance 100 1.1 shift z 10 1.1 weight time 0.5")
+    assert sim.fixes["b"].weight == ("time", 0.5)
+    sim.command("fix c all balance 100 1.1 shift z 10 1.1 weight neigh 1")
+    assert sim.fixes["c"].weight == ("neigh", 1.0)
 
 
 def test_np_option():

@@ -68,18 +68,31 @@ def _compare(case: str, workdir: Path, env=None):
     return one, two
 
 
-@pytest.mark.parametrize("balance", ["", "command", "fix"])
+@pytest.mark.parametrize("balance", ["", "command", "fix", "fix-neigh", "command-neigh"])
 def test_jkr_bed_10k(workdir, balance):
     """The settled bed, on the default 1 x 1 x 2 grid (the bed fills the lower part of its box:
     1.74 times the mean count on one rank), after ``balance ... shift xyz`` and with
-    ``fix balance 50 1.05 shift z``, each of which moves the cut to halve the particles."""
+    ``fix balance 50 1.05 shift z``, each of which moves the cut to halve the particles; with
+    ``weight neigh 0.8`` and 400 spheres apart above the bed (no pairs, 0.2 of the mean
+    weight) the cut halves the weight instead, lower down, the same on every 2-rank run."""
     if not workloads.SHIPPED_10K.exists():
         pytest.fail(f"the benchmark bed {workloads.SHIPPED_10K} is missing")
-    one, two = _compare("bed", workdir, {"BALANCE": balance})
+    env = {"BALANCE": balance, "CLOUD": "1" if balance.endswith("neigh") else ""}
+    one, two = _compare("bed", workdir, env)
     if balance == "fix":
         # balanced once at the set-up; at the later checks the counts are within 1.05
         assert int(two["balances"]) == 1 and float(two["imbalance"]) < 1.05
         assert int(one["balances"]) == 0
+    if balance == "fix-neigh":
+        # by count at the set-up (no list yet), by weight at step 50, then within 1.01
+        assert int(two["balances"]) >= 2 and float(two["imbalance"]) < 1.01
+    if balance.endswith("neigh"):
+        by_count = _run("bed", workdir / "bed-count.npz", 2, workdir,
+                        {**env, "BALANCE": balance.replace("-neigh", "")})
+        # by count the cloud lifts the cut by 200 bed particles' worth; by weight it counts
+        # 0.2 each, so the cut is some 160 particles, 0.6 mm, 0.01 of the box lower (measured
+        # 0.289 against 0.299; a bin of the histogram is 1/4096)
+        assert float(by_count["cut"]) - float(two["cut"]) > 5e-3
 
 
 def test_ranks_by_threads(workdir):

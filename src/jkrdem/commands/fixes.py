@@ -140,7 +140,8 @@ def fix_wall_gran(runner, fix_id, group, args):
 
 
 def fix_balance(runner, fix_id, group, args):
-    """``fix ID group balance Nfreq thresh shift dims Niter stopthresh`` (domain/balance.py)."""
+    """``fix ID group balance Nfreq thresh shift dims Niter stopthresh [weight neigh|time
+    factor]`` (domain/balance.py)."""
     expect(args, (6, None), "fix ID group balance Nfreq thresh shift dims Niter stopthresh")
     every = integer(args[0], "fix balance Nfreq")
     thresh = number(args[1], "fix balance thresh")
@@ -148,14 +149,13 @@ def fix_balance(runner, fix_id, group, args):
     if style == "rcb":
         raise InputError("fix balance rcb is not available in jkrdem: the subdomains are bricks "
                          "of a Px x Py x Pz grid; use shift", token="rcb")
-    from .setup import balance_dims
+    from .setup import balance_dims, balance_weight
     dims = balance_dims(args[3], "fix balance shift")
     integer(args[4], "fix balance Niter")
     number(args[5], "fix balance stopthresh")
-    if args[6:]:
-        raise InputError(f"fix balance: keyword '{args[6]}' is not supported", token=args[6])
+    weight = balance_weight(args[6:], "fix balance")
     from ..domain.balance import FixBalance
-    runner.sim.add_fix(FixBalance(fix_id, every, thresh, dims, group))
+    runner.sim.add_fix(FixBalance(fix_id, every, thresh, dims, group, weight))
 
 
 FIX_STYLES = {

@@ -128,12 +128,13 @@ def cmd_processors(runner, args):
 
 
 def cmd_balance(runner, args):
-    """``balance thresh shift dims Niter stopthresh`` or ``balance thresh x|y|z uniform``:
-    the cuts between subdomains along ``dims`` move to where each slab holds the same number
-    of particles (exact quantiles: the particles are all known between runs, so one pass
-    does what LAMMPS' iterations approach); ``uniform`` puts them back."""
-    expect(args, (3, None), "balance thresh shift dims Niter stopthresh | balance thresh "
-                            "x|y|z uniform")
+    """``balance thresh shift dims Niter stopthresh [weight neigh factor]`` or ``balance
+    thresh x|y|z uniform``: the cuts between subdomains along ``dims`` move to where each slab
+    holds the same number of particles, or the same weight (exact quantiles: the particles are
+    all known between runs, so one pass does what LAMMPS' iterations approach); ``uniform``
+    puts them back."""
+    expect(args, (3, None), "balance thresh shift dims Niter stopthresh [weight neigh factor] "
+                            "| balance thresh x|y|z uniform")
     thresh = number(args[0], "balance threshold")
     if thresh < 1.0:
         raise InputError(f"balance threshold must be >= 1.0, got {args[0]}", token=args[0])
@@ -143,17 +144,39 @@ def cmd_balance(runner, args):
                          "of a Px x Py x Pz grid; use balance thresh shift xyz 10 1.1",
                          token="rcb")
     if style == "shift":
-        expect(args, 5, "balance thresh shift dims Niter stopthresh")
+        expect(args, (5, None), "balance thresh shift dims Niter stopthresh")
         dims = balance_dims(args[2], "balance shift")
         integer(args[3], "balance Niter")
         number(args[4], "balance stopthresh")
-        runner.sim.balance(dims, thresh)
+        weight = balance_weight(args[5:], "balance", ("neigh",))
+        runner.sim.balance(dims, thresh, weight=weight)
     else:
         expect(args, 3, f"balance thresh {style} uniform")
         if args[2] != "uniform":
             raise InputError(f"balance {style}: only 'uniform' is supported (or use shift)",
                              token=args[2])
         runner.sim.balance(style, thresh, uniform=True)
+
+
+def balance_weight(args, what: str, styles=("neigh", "time")):
+    """The keywords after ``balance``/``fix balance ... shift dims Niter stopthresh``: at most
+    one ``weight style factor`` (domain/balance.py)."""
+    if not args:
+        return None
+    if args[0] != "weight":
+        raise unknown(f"{what} keyword", args[0], ("weight",))
+    expect(args, 3, f"{what} ... weight {'|'.join(styles)} factor")
+    style = args[1]
+    if style not in styles:
+        if style == "time" and what == "balance":
+            raise InputError("balance weight time needs timings of a run: use it with fix "
+                             "balance (or weight neigh here)", token=style)
+        raise unknown(f"{what} weight style", style, styles)
+    factor = number(args[2], f"the {what} weight {style} factor")
+    if not 0.0 <= factor <= 1.0:
+        raise InputError(f"{what} weight {style}: factor must be in [0, 1], got {args[2]}",
+                         token=args[2])
+    return style, factor
 
 
 def balance_dims(dims: str, what: str) -> str:

@@ -1,11 +1,28 @@
-"""``fix ID group balance Nfreq thresh shift dims Niter stopthresh`` (LAMMPS ``fix balance``):
-during a run, every Nfreq steps at the next neighbour-list build, when the largest rank holds
-more than ``thresh`` times the mean number of particles, the cuts along ``dims`` move to the
-particle-count quantiles. Each rank bins its particles along the axis (4096 bins), the bins are
-summed over the ranks, and every rank reads the same cuts off the summed histogram; the build
-that follows moves the particles to their new ranks. On one process it does nothing (it says
-so once). ``balance_now`` is the ``balance`` command between runs."""
+"""``fix ID group balance Nfreq thresh shift dims Niter stopthresh [weight style factor]``
+(LAMMPS ``fix balance``): during a run, every Nfreq steps at the next neighbour-list build,
+when the largest rank's load exceeds ``thresh`` times the mean, the cuts along ``dims`` move to
+the load's quantiles. Each rank bins its particles' weights along the axis (4096 bins), the bins
+are summed over the ranks, and every rank reads the same cuts off the summed histogram; the
+build that follows moves the particles to their new ranks. On one process it does nothing (it
+says so once). ``balance_now`` is the ``balance`` command between runs.
+
+The load is the particle count unless ``weight`` says otherwise, as LAMMPS' ``weight``
+keyword: a particle weighs ``(1 - factor) + factor * c / c_mean`` with ``c`` its cost and
+``c_mean`` the mean over all particles.
+
+- ``weight neigh factor``: ``c = 1 + PAIR_COST * p`` with ``p`` the particle's pairs in the
+  neighbour list: a particle's own work (integration, binning, walls, ghost exchange) plus its
+  pairs' (the contact kernel's work is per pair; a settled bed has ~8 pairs per particle, a
+  falling cloud none). LAMMPS' ``c`` is the pairs alone, which leaves a falling cloud with
+  next to no weight and puts a whole pour's cloud on one rank. Deterministic: two runs move
+  the same cuts.
+- ``weight time factor``: ``c`` the rank's measured busy time since the last balance (wall time
+  less the time spent waiting in MPI calls) shared equally among its particles. The cuts follow
+  the machine's real timing, so two runs need not cut alike.
+"""
 from __future__ import annotations
+
+import time
 
 import numpy as np
 
@@ -13,11 +30,28 @@ from ..core.errors import InputError
 from ..integrate.fixes import Fix
 
 BINS = 4096
+# one pair in the neighbour list costs this much of one particle's own work per step
+# (measured on the pour benchmark: 0.07 µs a step a particle with no pairs, 0.035 µs more for
+# each of its pairs: a pair in contact costs more than one apart)
+PAIR_COST = 0.3
+
+
+WEIGHTS = ("neigh", "time")
 
 
 class FixBalance(Fix):
-    def __init__(self, id: str, every: int, thresh: float, dims: str, group: str = "all"):
+    def __init__(self, id: str, every: int, thresh: float, dims: str, group: str = "all",
+                 weight: tuple[str, float] | None = None):
         super().__init__(id, group)
+        if weight is not None:
+            style, factor = weight
+            if style not in WEIGHTS:
+                raise InputError(f"fix balance: unknown weight style '{style}'", token=style,
+                                 allowed=WEIGHTS)
+            if not 0.0 <= factor <= 1.0:
+                raise InputError(f"fix balance: weight {style} factor must be in [0, 1], "
+                                 f"got {factor}", token=str(factor))
+        self.weight = weight
         if every < 0:
             raise InputError(f"fix balance: Nfreq must be >= 0, got {every}", token=str(every))
         if thresh < 1.0:
@@ -25,8 +59,9 @@ class FixBalance(Fix):
                              token=str(thresh))
         self.every, self.thresh, self.dims = int(every), float(thresh), dims
         self.last = None            # step of the last balance
-        self.imbalance = 1.0        # f_ID: largest count / mean after the last balance
+        self.imbalance = 1.0        # f_ID: largest load / mean at the last balance
         self.balances = 0
+        self._clock = None          # (wall, waited) at the last balance: ``weight time``
 
     def setup(self, sim) -> None:
         if sim.comm is None:
@@ -43,8 +78,9 @@ def rebalance(domain, sim, fix: FixBalance) -> None:
     """New cuts for ``domain.grid`` when the counts are out of balance (every rank calls it)."""
     s = sim.state
     fix.last = sim.step
-    n = s.n
-    largest, total = domain.max(float(n)), domain.sum(float(n))
+    weights = particle_weights(domain, sim, fix)
+    load = float(s.n) if weights is None else float(weights.sum())
+    largest, total = domain.max(load), domain.sum(load)
     mean = total / domain.size
     imbalance = largest / mean if mean > 0 else 1.0
     fix.imbalance = imbalance
@@ -59,8 +95,9 @@ def rebalance(domain, sim, fix: FixBalance) -> None:
         frac = (s.x[:, ax] - grid.lo[ax]) / (grid.hi[ax] - grid.lo[ax])
         if box.periodic[ax]:
             frac = frac - np.floor(frac)
-        counts = np.histogram(np.clip(frac, 0.0, 1.0), bins=BINS, range=(0.0, 1.0))[0]
-        counts = counts.astype(np.int64)
+        counts = np.histogram(np.clip(frac, 0.0, 1.0), bins=BINS, range=(0.0, 1.0),
+                              weights=weights)[0]
+        counts = counts.astype(np.int64 if weights is None else np.float64)
         summed = np.empty_like(counts)
         domain.comm.Allreduce(counts, summed, op=domain._mpi.SUM)
         cdf = np.concatenate([[0], np.cumsum(summed)]).astype(np.float64)
@@ -71,9 +108,49 @@ def rebalance(domain, sim, fix: FixBalance) -> None:
     fix.balances += 1
 
 
-def balance_now(sim, axes: str, thresh: float, uniform: bool) -> None:
+def particle_weights(domain, sim, fix: FixBalance) -> np.ndarray | None:
+    """Each owned particle's weight under ``fix``'s ``weight`` (None: each weighs 1)."""
+    if fix.weight is None:
+        return None
+    style, factor = fix.weight
+    s = sim.state
+    if style == "neigh":
+        cost = 1.0 + PAIR_COST * pair_counts(domain, sim)
+    else:
+        clock = (time.perf_counter(), domain.waited)
+        last = fix._clock
+        busy = 0.0 if last is None else (clock[0] - last[0]) - (clock[1] - last[1])
+        fix._clock = clock
+        cost = np.full(s.n, max(busy, 0.0) / max(s.n, 1))
+    total, count = domain.sum(float(cost.sum())), domain.sum(float(s.n))
+    if total <= 0.0 or count == 0:
+        return None         # the first balance of ``weight time``: nothing measured yet
+    return (1.0 - factor) + factor * cost / (total / count)
+
+
+def pair_counts(domain, sim) -> np.ndarray:
+    """Pairs of each owned particle in the current neighbour list (0 for one that came since
+    it was built)."""
+    s, nl = sim.state, sim.neighbor
+    if domain.view is None or nl.n_pairs == 0:
+        return np.zeros(s.n)
+    rows = nl.start.shape[0] - 1
+    per_row = np.diff(nl.start).astype(np.float64)
+    per_row += np.bincount(nl.j, minlength=rows)[:rows]
+    if domain.rows_as_built(s):
+        return per_row[:s.n]
+    built = nl.built_ids()[:rows]
+    order = np.argsort(built)
+    at = np.clip(np.searchsorted(built, s.id, sorter=order), 0, rows - 1)
+    found = built[order[at]] == s.id
+    return np.where(found, per_row[order[at]], 0.0)
+
+
+def balance_now(sim, axes: str, thresh: float, uniform: bool,
+                weight: tuple[str, float] | None = None) -> None:
     """The ``balance`` command: between runs every rank holds every particle, so each computes
-    the same cuts, at the exact count quantiles, into ``sim.processor_cuts``."""
+    the same cuts, at the exact count (or ``weight neigh``) quantiles, into
+    ``sim.processor_cuts``."""
     if sim.comm is None:
         sim.warn("balance has no effect on one process")
         return
@@ -90,7 +167,12 @@ def balance_now(sim, axes: str, thresh: float, uniform: bool) -> None:
                     [cuts[a] if a in cuts and len(cuts[a]) == p + 1 else np.linspace(0, 1, p + 1)
                      for a, p in enumerate(shape)])
 
-    before = _imbalance(grid(), x)
+    w = None
+    if weight is not None:
+        cost = _list_pair_counts(sim)
+        if cost.sum() > 0:
+            w = (1.0 - weight[1]) + weight[1] * cost / cost.mean()
+    before = _imbalance(grid(), x, w)
     if not uniform and before <= thresh:
         sim.log(f"balance: imbalance {before:.3f} within {thresh:g}; cuts kept")
         return
@@ -101,16 +183,33 @@ def balance_now(sim, axes: str, thresh: float, uniform: bool) -> None:
         frac = (x[:, ax] - box.lo[ax]) / box.length[ax]
         if box.periodic[ax]:
             frac = frac - np.floor(frac)
-        inner = np.quantile(frac, np.arange(1, shape[ax]) / shape[ax])
+        inner = _quantiles(frac, w, np.arange(1, shape[ax]) / shape[ax])
         cuts[ax] = np.concatenate([[0.0], inner, [1.0]])
     sim.processor_cuts = cuts
     after = grid()
-    sim.log(f"balance: imbalance {before:.3f} -> {_imbalance(after, x):.3f} (largest subdomain "
-            f"count / mean) on the {after.describe()} grid")
+    what = "count" if w is None else "weight"
+    sim.log(f"balance: imbalance {before:.3f} -> {_imbalance(after, x, w):.3f} (largest "
+            f"subdomain {what} / mean) on the {after.describe()} grid")
 
 
-def _imbalance(grid, x: np.ndarray) -> float:
+def _list_pair_counts(sim) -> np.ndarray:
+    """Pairs of each particle in the list between runs (zeros before the first run)."""
+    s, nl = sim.state, sim.neighbor
+    if nl.n_pairs == 0 or not nl.describes(s):
+        return np.zeros(s.n)
+    return (np.diff(nl.start)[:s.n] + np.bincount(nl.j, minlength=s.n)[:s.n]).astype(float)
+
+
+def _quantiles(frac: np.ndarray, w: np.ndarray | None, q: np.ndarray) -> np.ndarray:
+    if w is None:
+        return np.quantile(frac, q)
+    order = np.argsort(frac, kind="stable")
+    cdf = np.cumsum(w[order])
+    return np.interp(q * cdf[-1], cdf, frac[order])
+
+
+def _imbalance(grid, x: np.ndarray, w: np.ndarray | None = None) -> float:
     if x.shape[0] == 0:
         return 1.0
-    counts = np.bincount(grid.owner(x), minlength=grid.size)
+    counts = np.bincount(grid.owner(x), weights=w, minlength=grid.size)
     return float(counts.max() / counts.mean())

@@ -19,6 +19,7 @@ it would on one rank (up to the order of summation).
 """
 from __future__ import annotations
 
+import time
 from contextlib import contextmanager
 
 import numpy as np
@@ -58,10 +59,13 @@ class Domain:
         self._contacts: dict | None = None          # contact totals of the last global view
         self._flag, self._flag_out = np.zeros(1, np.int64), np.zeros(1, np.int64)
         self._value, self._value_out = np.zeros(1), np.zeros(1)
+        self._moved, self._moved_out = np.zeros(8), np.zeros(8)
+        self.relative = False         # the list's relative displacement test (set per run)
         self.ghost_count = 0
         self.migrated = 0
         self.builds = 0
         self.forward_values = 0       # doubles received by forward communication in this run
+        self.waited = 0.0             # seconds in MPI calls that wait for other ranks
 
     @property
     def root(self) -> bool:
@@ -69,24 +73,31 @@ class Domain:
 
     # -- reductions --------------------------------------------------------------------------
     def max(self, value: float) -> float:
-        return self.comm.allreduce(value, op=self._mpi.MAX)
+        return self._timed(self.comm.allreduce, value, op=self._mpi.MAX)
 
     def min(self, value: float) -> float:
-        return self.comm.allreduce(value, op=self._mpi.MIN)
+        return self._timed(self.comm.allreduce, value, op=self._mpi.MIN)
 
     def sum(self, value):
-        return self.comm.allreduce(value, op=self._mpi.SUM)
+        return self._timed(self.comm.allreduce, value, op=self._mpi.SUM)
 
     def any(self, flag: bool) -> bool:
         """Whether any rank's ``flag`` is set (a buffer reduction: it is called every step)."""
         self._flag[0] = 1 if flag else 0
-        self.comm.Allreduce(self._flag, self._flag_out, op=self._mpi.MAX)
+        self._timed(self.comm.Allreduce, self._flag, self._flag_out, op=self._mpi.MAX)
         return bool(self._flag_out[0])
 
     def _max_buffered(self, value: float) -> float:
         self._value[0] = value
-        self.comm.Allreduce(self._value, self._value_out, op=self._mpi.MAX)
+        self._timed(self.comm.Allreduce, self._value, self._value_out, op=self._mpi.MAX)
         return float(self._value_out[0])
+
+    def _timed(self, call, *args, **kwargs):
+        """``call`` with its time counted as waiting (``fix balance ... weight time``)."""
+        start = time.perf_counter()
+        out = call(*args, **kwargs)
+        self.waited += time.perf_counter() - start
+        return out
 
     # -- a run's start and end ---------------------------------------------------------------
     def start_run(self, sim) -> None:
@@ -229,7 +240,7 @@ class Domain:
             return self._pending
         if self.view is None:
             return parts_empty(sim.neighbor.hist_len)
-        return sim.neighbor.contacts_by_id()
+        return sim.neighbor.contacts_by_id(sort=False)
 
     # -- a step -----------------------------------------------------------------------------
     def forget(self, ids: np.ndarray) -> None:
@@ -243,13 +254,34 @@ class Domain:
         return self.view is not None and s.layout_version == self._state_layout
 
     def needs_rebuild(self, sim) -> bool:
-        """One rank's particles moved too far, or its rows changed: all rebuild."""
-        s = sim.state
+        """Some rank's rows changed, or some pair may have closed in by more than the skin:
+        all rebuild. One reduction of the ranks' |u|max and boxes of displacements u, so the
+        test is the one rank's (``cells.must_rebuild``): a pour's falling cloud, on a rank of
+        its own, is not rebuilt more often than on one process."""
+        s, nl = sim.state, sim.neighbor
+        test = False
         if self.view is None or s.layout_version != self._state_layout:
-            local = True
+            must = True
         else:
-            local = sim.neighbor.needs_rebuild(self.view, sim.moved_hint)
-        return self.any(local)
+            must, test = nl.rebuild_due(self.view)
+        buf = self._moved
+        buf[0] = 1.0 if must else 0.0
+        buf[1:] = -np.inf
+        if test and not must:
+            stats = sim.moved_stats
+            if stats is None:
+                stats = kernels.displacement_stats(s.x, nl.x_ref[:s.n])
+            buf[1] = stats[0]
+            buf[2:5] = -stats[1:4]
+            buf[5:8] = stats[4:7]
+        out = self._moved_out
+        self._timed(self.comm.Allreduce, buf, out, op=self._mpi.MAX)
+        if out[0] > 0.0:
+            return True
+        if not test:
+            return False
+        spread = float(np.sum((out[5:8] + out[2:5]) ** 2)) if out[5] > -np.inf else 0.0
+        return bool(cells.must_rebuild(out[1], spread, nl.skin * nl.skin, self.relative))
 
     def rebuild(self, sim, drop_lost: bool = False) -> None:
         s, box, nl = sim.state, sim.box, sim.neighbor
@@ -262,11 +294,9 @@ class Domain:
                 rebalance(self, sim, fix)
         received, deleted = self._migrate(s, contacts)
         self._sort_when_due(s, nl, sim.step)
-        contacts = merge_contacts([contacts] + received, s.id, nl.hist_len)
-        if deleted.size and contacts[0].size:
-            a, b = key_ids(contacts[0])
-            keep = ~(np.isin(a, deleted) | np.isin(b, deleted))
-            contacts = tuple(c[keep] for c in contacts)
+        parts = [contacts] + received
+        if deleted.size:
+            parts = [_without(part, deleted) for part in parts]
         # the same reach and ghost cutoff on every rank (the rows changed on some ranks only)
         r_max = self._max_buffered(float(s.radius.max()) if s.n else 0.0)
         nl.reach = sim.pair.reach(r_max) if sim.pair is not None else 0.0
@@ -277,7 +307,7 @@ class Domain:
         view.fill_ghosts(ghosts)
         self.view = view
         self.ghost_count = view.n - view.nlocal
-        nl.build(view, box, sim.threads_now, drop_lost=drop_lost, carried=contacts,
+        nl.build(view, box, sim.threads_now, drop_lost=drop_lost, carried=parts,
                  owned=view.nlocal)
         self._state_layout = sim._layout_seen = s.layout_version
         self.builds += 1
@@ -299,7 +329,7 @@ class Domain:
                 ids = s.id[rows]
                 sel = np.isin(a, ids) | np.isin(b, ids)
                 sends[int(r)] = (_copy_rows(s, rows), tuple(c[sel] for c in contacts), deleted)
-        received = self.comm.alltoall(sends)
+        received = self._timed(self.comm.alltoall, sends)
         if leaving.any():
             s.remove(np.flatnonzero(leaving))
         parts = []
@@ -331,7 +361,7 @@ class Domain:
             if rows.size:
                 sends[r] = {name: getattr(s, name)[rows] for name in GHOST_FIELDS}
                 self._send.append((r, rows))
-        received = self.comm.alltoall(sends)
+        received = self._timed(self.comm.alltoall, sends)
         self._recv = []
         offset = 0
         chunks = []
@@ -358,7 +388,7 @@ class Domain:
             buf = kernels.pack_motion(view.x, view.v, view.omega, rows)
             keep.append((buf, 0, 0))
             requests.append(self.comm.Isend(buf, dest=r, tag=_TAG_FORWARD))
-        MPI.Request.Waitall(requests)
+        self._timed(MPI.Request.Waitall, requests)
         base = view.nlocal
         for buf, offset, count in keep:
             if count:
@@ -368,6 +398,15 @@ class Domain:
     def describe(self, threads: int) -> str:
         shape = self.grid.describe() if self.grid is not None else "?"
         return f"{self.size} MPI ranks ({shape} grid) x {threads} thread(s)"
+
+
+def _without(part, ids: np.ndarray):
+    """A part's contacts less those of the particles ``ids``."""
+    if part[0].shape[0] == 0:
+        return part
+    a, b = key_ids(part[0])
+    keep = ~(np.isin(a, ids) | np.isin(b, ids))
+    return tuple(c[keep] for c in part)
 
 
 def _copy_rows(s: ParticleState, rows=None) -> dict[str, np.ndarray]:

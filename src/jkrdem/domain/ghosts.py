@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..neighbor import carry
+
 # what a ghost carries at a build (the kernels read these); x, v and omega follow every step
 GHOST_FIELDS = ("id", "type", "mask", "x", "v", "omega", "radius", "density", "mass")
 VIEW_FIELDS = GHOST_FIELDS + ("f", "torque", "image")
@@ -45,17 +47,7 @@ def key_ids(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def merge_contacts(parts, owned_ids: np.ndarray, width: int):
     """One sorted (keys, rows, low_first) from several, the first copy of a key winning (this
     rank's own before those other ranks sent), keeping the contacts of an owned particle."""
-    parts = [p for p in parts if p[0].shape[0]]
-    if not parts:
-        return parts_empty(width)
-    keys = np.concatenate([p[0] for p in parts])
-    rows = np.concatenate([p[1] for p in parts])
-    low = np.concatenate([p[2] for p in parts])
-    keys, first = np.unique(keys, return_index=True)
-    rows, low = rows[first], low[first]
-    a, b = key_ids(keys)
-    mine = np.isin(a, owned_ids) | np.isin(b, owned_ids)
-    return keys[mine], rows[mine], low[mine]
+    return carry.merge(parts, owned_ids, width)
 
 
 def parts_empty(width: int):

@@ -132,6 +132,7 @@ class NVESphere(Fix):
             moved, bad = kernel(*args)
             sim.kick_pending = False
             sim.moved_hint = moved if self._fresh else None
+            sim.moved_stats = self._stats if self._fresh else None
             sim.bad_hint = bad
         else:
             kernel(*args)
@@ -158,6 +159,8 @@ class NVESphere(Fix):
             x_ref = (self._owned_reference(x_ref, s.n) if sim.domain.rows_as_built(s)
                      else x_ref[:0])
         fresh = self._fresh = sim.step_plan.drift_check and x_ref.shape == s.x.shape
+        if getattr(self, "_stats", None) is None:
+            self._stats = np.zeros(7)
         if fresh:
             ref_lo, ref_hi = self._reference_box(x_ref)
         else:       # displacements not tracked: every particle is checked
@@ -167,7 +170,7 @@ class NVESphere(Fix):
             s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
             x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
             nl.relative, *plan.bounds, ref_lo, ref_hi, sim.kick_pending, plan.gravity,
-            plan.gravity_bit)
+            plan.gravity_bit, self._stats)
 
     def _kick_call(self, sim) -> tuple:
         s = sim.state

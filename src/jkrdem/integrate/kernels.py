@@ -117,7 +117,7 @@ def max_speed(v):
 # -- fused passes (integrate/plan.py decides when they apply) --------------------------------
 @njit(cache=True, parallel=True, error_model="numpy")
 def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit, dt, x_ref,
-                            skin_sq, relative, lo, hi, ref_lo, ref_hi, kick, g, gbit):
+                            skin_sq, relative, lo, hi, ref_lo, ref_hi, kick, g, gbit, stats):
     """``initial_integrate``, the neighbour-list displacement test and the state check in one
     pass; with ``kick``, the last step's ``final_integrate_gravity`` (``g``, ``gbit``) first,
     particle by particle (the step loop deferred it: ``integrate/plan.py``), with the same
@@ -129,7 +129,10 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
     ``s * 0`` into NaN, and every position lies in [ref_lo + min u, ref_hi + max u], the box
     of the places at the last build (``ref_lo``, ``ref_hi``, padded outwards) widened by the
     range of the displacements u that the rebuild test tracks anyway. Only when that box
-    reaches beyond [lo, hi] must ``first_bad`` look at each particle."""
+    reaches beyond [lo, hi] must ``first_bad`` look at each particle.
+
+    ``stats`` gets |u|²max and the box of the u (min x, y, z, max x, y, z): over MPI ranks the
+    test is made on their reduction (``Domain.needs_rebuild``)."""
     half = 0.5 * dt
     dmax = 0.0
     l0 = l1 = l2 = np.inf
@@ -185,6 +188,9 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
         h1 = max(h1, d1)
         h2 = max(h2, d2)
         nan_sum += (((x0 + x1) + (x2 + v0)) + ((v1 + v2) + (w0 + w1)) + w2) * 0.0
+    stats[0] = dmax
+    stats[1], stats[2], stats[3] = l0, l1, l2
+    stats[4], stats[5], stats[6] = h0, h1, h2
     if x.shape[0] == 0:
         return False, 0
     spread = (h0 - l0) ** 2 + (h1 - l1) ** 2 + (h2 - l2) ** 2

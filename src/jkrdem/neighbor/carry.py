@@ -9,6 +9,12 @@ insertion — most builds), the old row of a new entry (i, j) is found among the
 of row i, or of row j the other way round (``restore_in_place``, parallel, no sorting). After
 a reorder, rows are keyed by the pair's particle ids (lower id in the high word): ``collect``
 sorts the old rows by key and ``restore`` finds each new entry's by binary search.
+
+Across MPI ranks the rows of a build are owned particles and ghosts whose order changes at every
+build, and contacts arrive in parts (this rank's, then those that came with migrants). When the
+ids in the new rows span a range not much wider than their count, ``place`` puts each part's
+rows straight into the new list through an id -> row table, without sorting anything; the
+first copy of a contact wins.
 """
 import numpy as np
 from numba import njit, prange
@@ -32,6 +38,14 @@ def _key(a, b):
 def collect(nl_start, nl_j, ids, hist):
     """Sorted keys, rows and orientation (owner has the lower id) of the active contacts and
     intact bonds."""
+    keys, rows, low_first = collect_unsorted(nl_start, nl_j, ids, hist)
+    order = np.argsort(keys)
+    return keys[order], rows[order], low_first[order]
+
+
+@njit(cache=True)
+def collect_unsorted(nl_start, nl_j, ids, hist):
+    """:func:`collect` in list order (each key once: a list holds a pair once)."""
     n = nl_start.shape[0] - 1
     bonds = hist.shape[1] > BOND
     count = 0
@@ -50,8 +64,7 @@ def collect(nl_start, nl_j, ids, hist):
                 rows[m] = hist[k]
                 low_first[m] = ids[i] < ids[j]
                 m += 1
-    order = np.argsort(keys)
-    return keys[order], rows[order], low_first[order]
+    return keys, rows, low_first
 
 
 @njit(cache=True, parallel=True)
@@ -117,3 +130,93 @@ def restore_in_place(old_start, old_j, old_hist, nl_start, nl_j, flip, hist):
                 hist[k, col] = val if (same or not flip[col]) else -val
             found[i] += 1
     return found.sum()
+
+
+# ``place`` builds an id -> row table when the ids span at most this many times the rows
+DENSE_SPAN = 8
+
+
+def ids_dense(ids: np.ndarray) -> bool:
+    """Whether :func:`place` may build its table for these row ids."""
+    if ids.shape[0] == 0:
+        return True
+    return int(ids.max()) - int(ids.min()) < DENSE_SPAN * ids.shape[0] + 1024
+
+
+@njit(cache=True)
+def row_table(ids):
+    """Row of each id, ``table[id - ids.min()]`` (-1: no row), and whether each id has one
+    row (a particle seen twice, as two periodic images, needs the keyed way)."""
+    lo = ids.min() if ids.shape[0] else 0
+    span = (ids.max() - lo + 1) if ids.shape[0] else 1
+    table = np.full(span, -1, dtype=np.int64)
+    for r in range(ids.shape[0]):
+        if table[ids[r] - lo] >= 0:
+            return lo, table, False
+        table[ids[r] - lo] = r
+    return lo, table, True
+
+
+def merge(parts, owned_ids: np.ndarray, width: int):
+    """One sorted (keys, rows, low_first) from several, the first copy of a key winning,
+    keeping the contacts of an owned particle (the keyed way for :func:`restore`)."""
+    parts = [p for p in parts if p[0].shape[0]]
+    if not parts:
+        return (np.zeros(0, dtype=np.int64), np.zeros((0, width)), np.zeros(0, dtype=np.bool_))
+    keys = np.concatenate([p[0] for p in parts])
+    rows = np.concatenate([p[1] for p in parts])
+    low = np.concatenate([p[2] for p in parts])
+    keys, first = np.unique(keys, return_index=True)
+    rows, low = rows[first], low[first]
+    mine = np.isin(keys >> 32, owned_ids) | np.isin(keys & 0xFFFFFFFF, owned_ids)
+    return keys[mine], rows[mine], low[mine]
+
+
+@njit(cache=True, inline="always")
+def _row_of(table, lo, pid):
+    k = pid - lo
+    if k < 0 or k >= table.shape[0]:
+        return -1
+    return table[k]
+
+
+@njit(cache=True)
+def place(nl_start, nl_j, ids, owned, lo, table, keys, rows, low_first, flip, hist, filled):
+    """Put one part's rows into the new list (rows ``< owned`` are this rank's particles; a
+    contact with neither end among them is another rank's and skipped). An entry already
+    ``filled`` by an earlier part keeps its row. Returns (rows that had to find a home, rows
+    that found one), counting a second copy of a placed contact in neither."""
+    expected = 0
+    found = 0
+    for c in range(keys.shape[0]):
+        ra = _row_of(table, lo, keys[c] >> 32)
+        rb = _row_of(table, lo, keys[c] & 0xFFFFFFFF)
+        if not ((0 <= ra < owned) or (0 <= rb < owned)):
+            continue
+        expected += 1
+        if ra < 0 or rb < 0:
+            continue
+        slot = -1
+        for k in range(nl_start[ra], nl_start[ra + 1]):
+            if nl_j[k] == rb:
+                slot = k
+                break
+        if slot < 0:
+            for k in range(nl_start[rb], nl_start[rb + 1]):
+                if nl_j[k] == ra:
+                    slot = k
+                    break
+        if slot < 0:
+            continue
+        if filled[slot]:
+            expected -= 1
+            continue
+        filled[slot] = True
+        found += 1
+        i = ra if nl_j[slot] == rb else rb
+        j = nl_j[slot]
+        same = (ids[i] < ids[j]) == low_first[c]
+        for col in range(hist.shape[1]):
+            val = rows[c, col]
+            hist[slot, col] = val if (same or not flip[col]) else -val
+    return expected, found

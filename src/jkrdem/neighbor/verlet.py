@@ -115,20 +115,28 @@ class NeighborList:
     def needs_rebuild(self, state: ParticleState, moved: bool | None = None) -> bool:
         """Called once per step, after the drift; ``moved``: the displacement test, when the
         drift did it already (``integrate/plan.py``)."""
-        if self._steps_since_sort >= 0:
-            self._steps_since_sort += 1
-        if state.layout_version != self._layout_built or getattr(self, "_forced", False):
-            self._forced = False
-            return True   # rows were added, removed or reordered: indices are stale
-        self._steps_since_build += 1
-        if self._steps_since_build < self.delay or self._steps_since_build % self.every:
-            return False
-        if not self.check:
-            return True
+        must, test = self.rebuild_due(state)
+        if must or not test:
+            return must
         if moved is not None:
             return bool(moved)
         return bool(cells.displacement_check(state.x, self.x_ref, self.skin * self.skin,
                                              self.relative))
+
+    def rebuild_due(self, state: ParticleState) -> tuple[bool, bool]:
+        """This step's schedule (once per step): (the list must be rebuilt whatever the
+        displacements, the displacements are to be tested)."""
+        if self._steps_since_sort >= 0:
+            self._steps_since_sort += 1
+        if state.layout_version != self._layout_built or getattr(self, "_forced", False):
+            self._forced = False
+            return True, False   # rows were added, removed or reordered: indices are stale
+        self._steps_since_build += 1
+        if self._steps_since_build < self.delay or self._steps_since_build % self.every:
+            return False, False
+        if not self.check:
+            return True, False
+        return False, True
 
     def build(self, state: ParticleState, box: Box, threads: int | None = None,
               drop_lost: bool = False, *, carried=None, owned: int | None = None) -> None:
@@ -140,15 +148,19 @@ class NeighborList:
 
         Across MPI ranks (``domain/``): ``state`` is the owned rows followed by ghosts,
         ``owned`` the number of owned rows (pairs of two ghosts are left out, the rows are not
-        sorted here) and ``carried`` the contacts to carry, as :meth:`contacts_by_id` gives them
-        (this rank's and those that came with particles from other ranks)."""
+        sorted here) and ``carried`` the contacts to carry as a list of parts, each as
+        :meth:`contacts_by_id` gives them (this rank's first, then those that came with
+        particles from other ranks; the first copy of a contact wins)."""
         n = state.n
         rows_kept = (carried is None and self._layout_built == state.layout_version
                      and self.n_pairs > 0)
-        if carried is not None:
+        if isinstance(carried, list):
             old = carried
+        elif carried is not None:
+            old = [carried]
         else:
-            old = (self.start, self.j, self.hist) if rows_kept else self._collect_by_saved_ids()
+            old = ((self.start, self.j, self.hist) if rows_kept
+                   else [self._collect_by_saved_ids()])
         periodic = box.periodic
         any_periodic = bool(periodic.any())
         if any_periodic:
@@ -164,7 +176,7 @@ class NeighborList:
         if owned is None and self.sort_every > 0 and (self._steps_since_sort < 0
                                     or self._steps_since_sort >= self.sort_every):
             if rows_kept:       # the rows are about to move: name the contacts by ids
-                old, rows_kept = self._collect_by_saved_ids(), False
+                old, rows_kept = [self._collect_by_saved_ids()], False
             self._sort(state, grids)
         per_row = self.n_pairs / max(1, self.start.shape[0] - 1) if self.builds else 8.0
         if threads is None:
@@ -187,11 +199,7 @@ class NeighborList:
             found = carry.restore_in_place(old_start, old_j, old_hist, self.start, self.j,
                                            self.flip, self.hist) if expected else 0
         else:
-            keys, rows, low_first = old
-            expected = keys.shape[0]
-            # a first build has nothing to carry: its start-up need not load the kernel
-            found = carry.restore(self.start, self.j, state.id, keys, rows, low_first,
-                                  self.flip, self.hist) if expected else 0
+            expected, found = self._carry_parts(state, old, n if owned is None else owned)
         if found != expected and not drop_lost:
             raise SimulationError(
                 f"{expected - found} contacts lost their history at a neighbour rebuild, "
@@ -208,6 +216,28 @@ class NeighborList:
         self._steps_since_build = 0
         self.builds += 1
 
+    def _carry_parts(self, state, parts, owned: int) -> tuple[int, int]:
+        """History of ``parts`` into the new list: through an id -> row table where the ids
+        allow one, else merged by key and found by binary search. Returns (rows that had to
+        find a home, rows that found one)."""
+        parts = [p for p in parts if p[0].shape[0]]
+        if not parts:       # a first build: its start-up need not load the kernels
+            return 0, 0
+        ids = state.id[:state.n]
+        lo, table, unique = carry.row_table(ids) if carry.ids_dense(ids) else (0, None, False)
+        if unique:
+            filled = np.zeros(self.n_pairs, dtype=np.bool_)
+            expected = found = 0
+            for keys, rows, low_first in parts:
+                e, f = carry.place(self.start, self.j, ids, owned, lo, table, keys, rows,
+                                   low_first, self.flip, self.hist, filled)
+                expected, found = expected + e, found + f
+            return expected, found
+        keys, rows, low_first = carry.merge(parts, ids[:owned], self.hist_len)
+        found = carry.restore(self.start, self.j, ids, keys, rows, low_first, self.flip,
+                              self.hist) if keys.shape[0] else 0
+        return keys.shape[0], found
+
     def _lost_contact(self, state: ParticleState, box: Box, old, rows_kept: bool) -> str:
         """Names the first contact the new list lost: its particles' ids and how far apart
         they are now (the error path only, in numpy)."""
@@ -222,7 +252,7 @@ class NeighborList:
             rows = np.repeat(np.arange(old_start.shape[0] - 1), np.diff(old_start))
             old_keys = _id_keys(ids[rows], ids[old_j])[kept]
         else:
-            old_keys = old[0]
+            old_keys = np.concatenate([part[0] for part in old])
         lost = old_keys[~np.isin(old_keys, new_keys)]
         if lost.size == 0:
             return "which one could not be told"
@@ -244,18 +274,25 @@ class NeighborList:
         grids.coll = grids.coll[order]
         self._steps_since_sort = 0
 
-    def contacts_by_id(self):
-        """The active contacts and intact bonds as (sorted pair keys, history rows, whether the
-        lower id owns the row): what a rebuild carries, and what ranks exchange."""
-        return self._collect_by_saved_ids()
+    def built_ids(self) -> np.ndarray:
+        """The ids of the rows the list was built over, in row order."""
+        return self._saved_ids
 
-    def _collect_by_saved_ids(self):
+    def contacts_by_id(self, sort: bool = True):
+        """The active contacts and intact bonds as (pair keys, history rows, whether the lower
+        id owns the row), sorted by key unless not ``sort``: what a rebuild carries, and what
+        ranks exchange."""
+        return self._collect_by_saved_ids(sort)
+
+    def _collect_by_saved_ids(self, sort: bool = False):
         """Active contacts of the current list, named by the ids saved at its build (rows may
         have been appended or removed since, ids stay)."""
         if self._layout_built < 0 or self.n_pairs == 0:
             return (np.zeros(0, dtype=np.int64), np.zeros((0, self.hist_len)),
                     np.zeros(0, dtype=np.bool_))
-        return carry.collect(self.start, self.j, self._saved_ids, self.hist)
+        if sort:
+            return carry.collect(self.start, self.j, self._saved_ids, self.hist)
+        return carry.collect_unsorted(self.start, self.j, self._saved_ids, self.hist)
 
     @staticmethod
     def _check_periodic_size(box: Box, periodic: np.ndarray, cutoff: float) -> None:
