@@ -168,11 +168,16 @@ def _summarise(name: str, rows: list, keys) -> dict:
     return summary
 
 
+# the pour's balance: every 500 steps (its bed grows fast), by count + pairs (domain/balance.py)
+POUR_BALANCE = "bal all balance 500 1.05 shift z 10 1.05 weight neigh 1.0"
+
+
 def mpi(args, results):
     """2 MPI ranks (one thread each), run in turn with what they are compared with:
     the beds of --sizes on 2 ranks against 1 rank and against LAMMPS on 2 ranks; weak scaling
     (a 50k bed on 1 rank against a 100k bed of the same tiles on 2 ranks, 1 x 2 x 1 grid); the
-    pour (20k, tall box: 1 x 1 x 2 grid) on 2 ranks with fix balance against 1 rank."""
+    pour (20k, tall box: 1 x 1 x 2 grid) on 2 ranks with fix balance (POUR_BALANCE) against
+    1 rank."""
     steps = args.steps or 2000
     for model in args.models:
         for size in args.sizes:
@@ -206,7 +211,7 @@ def mpi(args, results):
     for k in range(args.pairs if args.mpi_pour else 0):
         one = run_jkrdem(None, "jkr", pour_steps, 1, workload="pour")
         two = run_jkrdem_ranks(2, ["--workload", "pour", "--steps", str(pour_steps),
-                                   "--fix", "bal all balance 1000 1.05 shift z 10 1.05"])
+                                   "--fix", POUR_BALANCE])
         rows.append({"one": one, "two": two, "speedup": two["pps"] / one["pps"]})
         print(f"  pour pair {k + 1}: 1 rank {one['pps']:.3g}, 2 ranks with fix balance "
               f"{two['pps']:.3g}", flush=True)
