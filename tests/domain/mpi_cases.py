@@ -35,6 +35,23 @@ class PullApart(Fix):
             s.f[np.flatnonzero(s.id == pid), 0] += sign * f
 
 
+class Reductions(Fix):
+    """Evaluates group functions and compute reduce every step, as a fix's variable would
+    (``fix wall/reflect ... v_name``): over MPI, in the run, from each rank's own particles."""
+    CALLS = ("count(all)", "mass(all)", "ke(all)", "xcm(all,z)", "vcm(all,x)", "fcm(all,z)",
+             "gyration(all)", "bound(all,zmax)", "bound(all,xmin)", "count(all,low)")
+
+    def __init__(self):
+        super().__init__("reductions")
+        self.values = []
+
+    def end_of_step(self, sim):
+        from jkrdem.script import group_functions
+        row = [group_functions.evaluate(sim, call) for call in self.CALLS]
+        row += [sim.computes[c].compute_scalar(sim) for c in ("zmax", "vxave", "fzsum")]
+        self.values.append(row)
+
+
 def bed(sim_steps=STEPS):
     from workloads import SHIPPED_10K, build
     sim = build(SHIPPED_10K, "jkr", threads=int(os.environ.get("THREADS", 1)))
@@ -58,7 +75,15 @@ def bed(sim_steps=STEPS):
     elif balance == "fix-neigh":
         # at the set-up there is no list yet to weigh by: by count, then by weight at step 50
         sim.command("fix bal all balance 50 1.01 shift z 10 1.01 weight neigh 0.8")
+    if os.environ.get("REDUCE"):
+        sim.command("region low block 0 0.044 0 0.044 0 0.01 units box")
+        for line in ("compute zmax all reduce max z", "compute vxave all reduce ave vx",
+                     "compute fzsum all reduce sum fz"):
+            sim.command(line)
+        sim.add_fix(Reductions())
     sim.run(sim_steps)
+    if "reductions" in sim.fixes:
+        extra["reduced"] = np.array(sim.fixes["reductions"].values)
     if "bal" in sim.fixes:
         extra = {"imbalance": sim.fixes["bal"].imbalance, "balances": sim.fixes["bal"].balances}
     if 2 in sim.processor_cuts:

@@ -95,6 +95,21 @@ def test_jkr_bed_10k(workdir, balance):
         assert float(by_count["cut"]) - float(two["cut"]) > 5e-3
 
 
+def test_group_functions_and_compute_reduce_in_a_run_see_every_rank(workdir):
+    """A fix's variable evaluated in a run (each rank holding its own particles) reduces over
+    the ranks: count, mass, ke, xcm, vcm, fcm, gyration, bound, a region and compute reduce
+    max/ave/sum, every step, as on one process (1e-9 relative: the sums' order differs; the
+    forces' summation differs by 1e-16 relative; ``fcm`` is a sum of forces that cancel to 1e-5
+    of one particle's weight, so it gets 1e-9 of the largest |fz| sum's scale)."""
+    env = {"REDUCE": "1"}
+    one = _run("bed", workdir / "reduce-1.npz", 1, workdir, env)["reduced"]
+    two = _run("bed", workdir / "reduce-2.npz", 2, workdir, env)["reduced"]
+    assert one.shape == two.shape == (200, 13)
+    scale = np.maximum(np.abs(one).max(axis=0), 1e-300)
+    assert np.all(np.abs(one - two) <= 1e-9 * scale)
+    assert np.all(one[:, 0] == 10000) and np.all(one[:, 9] > 0) and np.all(one[:, 9] < 10000)
+
+
 def test_ranks_by_threads(workdir):
     """2 ranks x 2 threads each (``--threads`` per rank) against 1 process of 2 threads."""
     if not workloads.SHIPPED_10K.exists():

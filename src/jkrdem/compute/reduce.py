@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.errors import InputError, unknown
+from ..domain.reduce import extreme, partial, total
 from .attributes import ATTRIBUTES, atom_values
 from .base import Compute, column, parse_reference, peratom_source
 
@@ -59,7 +60,9 @@ class Reduce(Compute):
         return np.asarray(column(np.asarray(source.compute_peratom(sim)), ref),
                           dtype=np.float64)[rows]
 
-    def _reduce(self, a: np.ndarray) -> float:
+    def _reduce(self, a: np.ndarray, sim=None) -> float:
+        if sim is not None and partial(sim):
+            return self._reduce_ranks(a, sim)
         m = self.mode
         if a.size == 0:
             return float("nan") if m in ("min", "max") else 0.0
@@ -79,17 +82,33 @@ class Reduce(Compute):
             return float(np.abs(a).sum())
         return float(np.abs(a).mean())
 
+    def _reduce_ranks(self, a: np.ndarray, sim) -> float:
+        """The reduction over every rank's particles (in a run over MPI, domain/reduce.py)."""
+        m = self.mode
+        if m in ("min", "max"):
+            largest = m == "max"
+            own = (a.max() if largest else a.min()) if a.size else (
+                -np.inf if largest else np.inf)
+            value = float(extreme(sim, float(own), largest))
+            return value if np.isfinite(value) else float("nan")
+        part = {"sum": a.sum, "ave": a.sum, "sumsq": lambda: np.dot(a, a),
+                "avesq": lambda: np.dot(a, a)}.get(m, lambda: np.abs(a).sum())()
+        summed, count = total(sim, np.array([float(part), float(a.size)]))
+        if m.startswith("sum"):
+            return float(summed)
+        return float(summed / count) if count else 0.0
+
     def compute_vector(self, sim) -> np.ndarray:
         if self.scalar:
             return super().compute_vector(sim)
         rows = sim.group_rows(self.group)
-        return np.array([self._reduce(self._values(sim, w, rows)) for w in self.inputs])
+        return np.array([self._reduce(self._values(sim, w, rows), sim) for w in self.inputs])
 
     def compute_scalar(self, sim) -> float:
         if not self.scalar:
             return super().compute_scalar(sim)
         rows = sim.group_rows(self.group)
-        return self._reduce(self._values(sim, self.inputs[0], rows))
+        return self._reduce(self._values(sim, self.inputs[0], rows), sim)
 
     def describe(self) -> str:
         return f"{super().describe()} {self.mode} {' '.join(self.inputs)}"

@@ -66,6 +66,9 @@ class Domain:
         self.builds = 0
         self.forward_values = 0       # doubles received by forward communication in this run
         self.waited = 0.0             # seconds in MPI calls that wait for other ranks
+        # the state holds this rank's particles only (in a run, outside the global views):
+        # group functions and compute reduce then reduce over the ranks (domain/reduce.py)
+        self.partial = False
 
     @property
     def root(self) -> bool:
@@ -120,6 +123,7 @@ class Domain:
         if box.periodic.any():
             cells.wrap_periodic(s.x, s.image, box.lo, box.length, box.periodic)
         s.remove(np.flatnonzero(self.grid.owner(s.x) != self.rank))
+        self.partial = True
         self.view = None
         self.forward_values = 0
         self.migrated = 0
@@ -134,6 +138,7 @@ class Domain:
         self._pending = None
         everything = self.comm.allgather((_copy_rows(s), contacts))
         _replace_rows(s, [e[0] for e in everything])
+        self.partial = False
         width = nl.hist_len
         merged = merge_contacts([e[1] for e in everything], s.id, width)
         nl.build(s, sim.box, sim.threads_now, drop_lost=True, carried=merged)
@@ -158,9 +163,11 @@ class Domain:
         contacts = self._own_contacts(sim)
         everything = self.comm.allgather((_copy_rows(s), contacts))
         _replace_rows(s, [e[0] for e in everything])
+        self.partial = False
         try:
             yield
         finally:
+            self.partial = True
             self._pending = merge_contacts([e[1] for e in everything], s.id,
                                            sim.neighbor.hist_len)
             s.remove(np.flatnonzero(self.grid.owner(s.x) != self.rank))
@@ -186,14 +193,15 @@ class Domain:
         _replace_rows(full, parts)
         full.next_id = sim.state.next_id
         full.layout_version = -1            # no list describes these rows
-        saved = sim.state
+        saved, partial = sim.state, self.partial
         sim.state = full
+        self.partial = False
         for fix_id, values in reduced.items():
             sim.fixes[fix_id].compute_vector = lambda _sim, v=values: v.copy()
         try:
             yield
         finally:
-            sim.state = saved
+            sim.state, self.partial = saved, partial
             for arr, own in summed:
                 arr[...] = own
             for fix_id in reduced:

@@ -22,6 +22,7 @@ import re
 import numpy as np
 
 from ..core.errors import InputError, unknown
+from ..domain.reduce import extreme, total
 
 DIMS = ("x", "y", "z")
 DIRS = ("xmin", "xmax", "ymin", "ymax", "zmin", "zmax")
@@ -91,10 +92,11 @@ def unwrapped(sim, rows: np.ndarray) -> np.ndarray:
 def center_of_mass(sim, rows: np.ndarray) -> np.ndarray:
     """Mass-weighted mean of the unwrapped positions; zeros for no mass (as LAMMPS)."""
     m = sim.state.mass[rows]
-    total = float(m.sum())
-    if total <= 0.0:
+    mass = float(total(sim, float(m.sum())))
+    moment = total(sim, m @ unwrapped(sim, rows))
+    if mass <= 0.0:
         return np.zeros(3)
-    return (m @ unwrapped(sim, rows)) / total
+    return moment / mass
 
 
 def evaluate(sim, text: str) -> float:
@@ -109,28 +111,31 @@ def evaluate(sim, text: str) -> float:
     s = sim.state
     m = s.mass[rows]
     if name == "count":
-        return float(rows.size)
+        return float(total(sim, float(rows.size)))
     if name == "mass":
-        return float(m.sum())
+        return float(total(sim, float(m.sum())))
     if name == "ke":
         v = s.v[rows]
-        return float(0.5 * np.dot(m, np.einsum("ij,ij->i", v, v)))
+        return float(total(sim, float(0.5 * np.dot(m, np.einsum("ij,ij->i", v, v)))))
     if name == "gyration":
-        total = float(m.sum())
-        if total <= 0.0:
-            return 0.0
-        d = unwrapped(sim, rows) - center_of_mass(sim, rows)
-        return float(np.sqrt(np.dot(m, np.einsum("ij,ij->i", d, d)) / total))
+        cm = center_of_mass(sim, rows)
+        d = unwrapped(sim, rows) - cm
+        mass = float(total(sim, float(m.sum())))
+        spread = float(total(sim, float(np.dot(m, np.einsum("ij,ij->i", d, d)))))
+        return float(np.sqrt(spread / mass)) if mass > 0.0 else 0.0
     if name == "bound":
         d = DIMS.index(words[1][0])
-        if rows.size == 0:
-            return float("nan")
+        largest = words[1].endswith("max")
         col = s.x[rows, d]
-        return float(col.min() if words[1].endswith("min") else col.max())
+        own = (col.max() if largest else col.min()) if rows.size else (
+            -np.inf if largest else np.inf)
+        value = float(extreme(sim, float(own), largest))
+        return value if np.isfinite(value) else float("nan")
     d = DIMS.index(words[1])
     if name == "xcm":
         return float(center_of_mass(sim, rows)[d])
     if name == "fcm":
-        return float(s.f[rows, d].sum())
-    total = float(m.sum())          # vcm
-    return float(np.dot(m, s.v[rows, d]) / total) if total > 0.0 else 0.0
+        return float(total(sim, float(s.f[rows, d].sum())))
+    mass = float(total(sim, float(m.sum())))          # vcm
+    momentum = float(total(sim, float(np.dot(m, s.v[rows, d]))))
+    return momentum / mass if mass > 0.0 else 0.0
