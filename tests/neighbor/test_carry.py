@@ -57,7 +57,7 @@ def test_place_and_restore_agree_on_shuffled_rows():
     assert unique and carry.ids_dense(new_ids)
     filled = np.zeros(placed.shape[0], dtype=np.bool_)
     expected, found = carry.place(new_start, new_j, new_ids, n, lo, table, *part, flip, placed,
-                                  filled)
+                                  filled, False)
     active = int((hist[:, ACTIVE] != 0).sum())
     assert expected == found == found_keyed == active
     assert np.array_equal(placed, keyed)
@@ -77,19 +77,22 @@ def test_place_keeps_the_first_copy_and_skips_other_ranks_contacts():
     lo, table, _ = carry.row_table(ids)
     out = np.zeros_like(hist)
     filled = np.zeros(hist.shape[0], dtype=np.bool_)
-    e1, f1 = carry.place(start, j, ids, n, lo, table, *own, flip, out, filled)
-    e2, f2 = carry.place(start, j, ids, n, lo, table, *other, flip, out, filled)
+    e1, f1 = carry.place(start, j, ids, n, lo, table, *own, flip, out, filled, False)
+    e2, f2 = carry.place(start, j, ids, n, lo, table, *other, flip, out, filled, False)
     assert (e1, f1, e2, f2) == (hist.shape[0], hist.shape[0], 0, 0)
     assert np.array_equal(out, hist)
-    # with only the first 10 rows owned, a pair of two later rows is another rank's
-    out[:] = 0.0
-    filled[:] = False
-    owned = 10
+    # with only the first 10 rows owned, a pair of two later rows is another rank's, and so
+    # (with lower_owned, over MPI) is one whose lower id is a later row
     rows_i = np.repeat(np.arange(n), np.diff(start))
-    mine = (rows_i < owned) | (j < owned)
-    expected, found = carry.place(start, j, ids, owned, lo, table, *own, flip, out, filled)
-    assert expected == found == int(mine.sum())
-    assert np.all(out[~mine] == 0.0)
+    owned = 10
+    for lower_owned, mine in ((False, (rows_i < owned) | (j < owned)),
+                              (True, np.minimum(rows_i, j) < owned)):
+        out[:] = 0.0
+        filled[:] = False
+        expected, found = carry.place(start, j, ids, owned, lo, table, *own, flip, out, filled,
+                                      lower_owned)
+        assert expected == found == int(mine.sum())
+        assert np.all(out[~mine] == 0.0)
 
 
 def test_a_repeated_id_or_a_wide_span_takes_the_keyed_way():

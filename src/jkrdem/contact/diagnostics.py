@@ -36,9 +36,9 @@ def contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist):
 
 @njit(cache=True)
 def owned_contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist, nlocal):
-    """``contact_counts`` over an MPI rank's list (owned rows first, then ghosts): active
-    contacts of its owned particles, and twice its share of the neck contacts (a pair with a
-    ghost is in two ranks' lists: it counts 1 here, a pair of two owned particles 2)."""
+    """``contact_counts`` over an MPI rank's list (owned rows first, then ghosts): twice its
+    active contacts and twice its neck contacts (each pair is in one rank's list only,
+    ``neighbor/owned.py``; twice, for the ends, as the ranks' sum is halved)."""
     contacts = 0
     neck2 = 0
     for i in range(nl_start.shape[0] - 1):
@@ -46,7 +46,7 @@ def owned_contact_counts(x, radius, nl_start, nl_j, nl_image, shifts, hist, nloc
             if hist[k, ACTIVE] == 0.0:
                 continue
             j = nl_j[k]
-            share = (i < nlocal) + (j < nlocal)
+            share = 2
             contacts += share
             d2 = _distance_sq(x, i, j, shifts[nl_image[k]])
             if np.sqrt(d2) > radius[i] + radius[j]:

@@ -12,10 +12,12 @@ run, at every neighbour-list build (:meth:`Domain.rebuild`):
    diameter + JKR reach + bond and cohesion reach + skin) to it as ghosts;
 3. the list is built over owned + ghost rows, carrying the history by particle ids.
 
-Between builds only ghost positions, velocities and spins travel (:meth:`Domain.forward`).
-A pair of an owned and a ghost particle is computed on both of its ranks from the same numbers,
-so each rank's copy of its history stays the same and a pair across a boundary feels the force
-it would on one rank (up to the order of summation).
+Between builds ghost positions, velocities and spins travel to the ghosts
+(:meth:`Domain.forward`) and, after the contact forces, the ghosts' forces and torques back to
+their owners (:meth:`Domain.reverse`). A pair of an owned and a ghost particle is computed on
+one rank only, the one that owns its particle of the lower id (LAMMPS' ``newton on``), which
+alone keeps its history; so a pair across a boundary feels the force it would on one rank (up
+to the order of summation).
 """
 from __future__ import annotations
 
@@ -32,6 +34,7 @@ from .ghosts import GHOST_FIELDS, GhostedView, key_ids, merge_contacts, parts_em
 from .grid import Grid, choose_shape
 
 _TAG_FORWARD = 71
+_TAG_REVERSE = 72
 _WIDTH = 9          # x, v, omega of one ghost
 
 
@@ -402,6 +405,26 @@ class Domain:
             if count:
                 kernels.unpack_motion(view.x, view.v, view.omega, base + offset, buf)
                 self.forward_values += buf.size
+
+    def reverse(self) -> None:
+        """The contact forces and torques on ghosts to their owners, added to theirs (each
+        pair is computed on one rank: ``neighbor/owned.py``), after every force computation.
+        The sends mirror :meth:`forward`'s; each rank adds what it receives in rank order."""
+        view = self.view
+        MPI = self._mpi
+        requests, incoming = [], []
+        for r, rows in self._send:
+            buf = np.empty((rows.shape[0], 6))
+            incoming.append((rows, buf))
+            requests.append(self.comm.Irecv(buf, source=r, tag=_TAG_REVERSE))
+        outgoing = []
+        for r, offset, count in self._recv:
+            buf = kernels.pack_forces(view.f, view.torque, view.nlocal + offset, count)
+            outgoing.append(buf)
+            requests.append(self.comm.Isend(buf, dest=r, tag=_TAG_REVERSE))
+        self._timed(MPI.Request.Waitall, requests)
+        for rows, buf in incoming:
+            kernels.add_forces(view.f, view.torque, rows, buf)
 
     def describe(self, threads: int) -> str:
         shape = self.grid.describe() if self.grid is not None else "?"

@@ -2,10 +2,10 @@
 
 They live in the rows just past the owned ones, in the state's own buffers
 (:meth:`ParticleState.with_extra_rows`), so the contact kernel reads owned and ghost rows as
-one set of arrays without a copy of the owned ones. The list over that set keeps every pair
-with at least one owned particle (``neighbor.owned.drop_ghost_pairs``): a pair of an owned and
-a ghost particle is computed on both ranks, each keeping the force on its own particle (LAMMPS'
-``newton off`` across subdomains), so no force is sent back.
+one set of arrays without a copy of the owned ones. The list over that set keeps the pairs
+whose lower-id particle is owned (``neighbor.owned.drop_ghost_pairs``): each pair of an owned
+and a ghost particle is computed on one of its two ranks, and the force on the ghost goes back
+to its owner (LAMMPS' ``newton on`` across subdomains).
 """
 from __future__ import annotations
 

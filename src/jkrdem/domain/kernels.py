@@ -78,6 +78,29 @@ def pack_motion(x, v, omega, rows):
 
 
 @njit(cache=True)
+def pack_forces(f, torque, first, count):
+    """Force and torque of the ghost rows ``first .. first + count``, six numbers a row: what
+    goes back to their owner after the contact forces."""
+    buf = np.empty((count, 6))
+    for k in range(count):
+        for d in range(3):
+            buf[k, d] = f[first + k, d]
+            buf[k, 3 + d] = torque[first + k, d]
+    return buf
+
+
+@njit(cache=True)
+def add_forces(f, torque, rows, buf):
+    """The forces and torques of this rank's particles' ghost copies elsewhere, added in row
+    order (a particle sent twice, through two periodic images, gets both)."""
+    for k in range(rows.shape[0]):
+        i = rows[k]
+        for d in range(3):
+            f[i, d] += buf[k, d]
+            torque[i, d] += buf[k, 3 + d]
+
+
+@njit(cache=True)
 def unpack_motion(x, v, omega, first, buf):
     for k in range(buf.shape[0]):
         i = first + k

@@ -157,9 +157,11 @@ def row_table(ids):
     return lo, table, True
 
 
-def merge(parts, owned_ids: np.ndarray, width: int):
+def merge(parts, owned_ids: np.ndarray, width: int, lower_owned: bool = False):
     """One sorted (keys, rows, low_first) from several, the first copy of a key winning,
-    keeping the contacts of an owned particle (the keyed way for :func:`restore`)."""
+    keeping the contacts of an owned particle (with ``lower_owned``, those whose lower-id
+    particle is owned: an MPI rank's, ``neighbor/owned.py``) (the keyed way for
+    :func:`restore`)."""
     parts = [p for p in parts if p[0].shape[0]]
     if not parts:
         return (np.zeros(0, dtype=np.int64), np.zeros((0, width)), np.zeros(0, dtype=np.bool_))
@@ -168,7 +170,9 @@ def merge(parts, owned_ids: np.ndarray, width: int):
     low = np.concatenate([p[2] for p in parts])
     keys, first = np.unique(keys, return_index=True)
     rows, low = rows[first], low[first]
-    mine = np.isin(keys >> 32, owned_ids) | np.isin(keys & 0xFFFFFFFF, owned_ids)
+    mine = np.isin(keys >> 32, owned_ids)
+    if not lower_owned:
+        mine |= np.isin(keys & 0xFFFFFFFF, owned_ids)
     return keys[mine], rows[mine], low[mine]
 
 
@@ -181,9 +185,11 @@ def _row_of(table, lo, pid):
 
 
 @njit(cache=True)
-def place(nl_start, nl_j, ids, owned, lo, table, keys, rows, low_first, flip, hist, filled):
+def place(nl_start, nl_j, ids, owned, lo, table, keys, rows, low_first, flip, hist, filled,
+          lower_owned):
     """Put one part's rows into the new list (rows ``< owned`` are this rank's particles; a
-    contact with neither end among them is another rank's and skipped). An entry already
+    contact with neither end among them is another rank's and skipped, and with
+    ``lower_owned`` one whose lower-id particle is not, ``neighbor/owned.py``). An entry already
     ``filled`` by an earlier part keeps its row. Returns (rows that had to find a home, rows
     that found one), counting a second copy of a placed contact in neither."""
     expected = 0
@@ -191,7 +197,7 @@ def place(nl_start, nl_j, ids, owned, lo, table, keys, rows, low_first, flip, hi
     for c in range(keys.shape[0]):
         ra = _row_of(table, lo, keys[c] >> 32)
         rb = _row_of(table, lo, keys[c] & 0xFFFFFFFF)
-        if not ((0 <= ra < owned) or (0 <= rb < owned)):
+        if not ((0 <= ra < owned) or (not lower_owned and 0 <= rb < owned)):
             continue
         expected += 1
         if ra < 0 or rb < 0:

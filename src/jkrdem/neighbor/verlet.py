@@ -187,7 +187,7 @@ class NeighborList:
             self.start if rows_kept else None)
         if owned is not None:
             self.start, self.j, self.image = owned_rows.drop_ghost_pairs(
-                self.start, self.j, self.image, owned)
+                self.start, self.j, self.image, owned, state.id)
         self.grids = grids
         self._cell_factor = adapt_cell_factors(
             self._cell_factor if self._cell_factor.shape[0] == grids.count
@@ -230,10 +230,11 @@ class NeighborList:
             expected = found = 0
             for keys, rows, low_first in parts:
                 e, f = carry.place(self.start, self.j, ids, owned, lo, table, keys, rows,
-                                   low_first, self.flip, self.hist, filled)
+                                   low_first, self.flip, self.hist, filled, owned < state.n)
                 expected, found = expected + e, found + f
             return expected, found
-        keys, rows, low_first = carry.merge(parts, ids[:owned], self.hist_len)
+        keys, rows, low_first = carry.merge(parts, ids[:owned], self.hist_len,
+                                            lower_owned=owned < state.n)
         found = carry.restore(self.start, self.j, ids, keys, rows, low_first, self.flip,
                               self.hist) if keys.shape[0] else 0
         return keys.shape[0], found
