@@ -166,17 +166,10 @@ def balance_weight(args, what: str, styles=("neigh", "time")):
     if args[0] != "weight":
         raise unknown(f"{what} keyword", args[0], ("weight",))
     expect(args, 3, f"{what} ... weight {'|'.join(styles)} factor")
-    style = args[1]
-    if style not in styles:
-        if style == "time" and what == "balance":
-            raise InputError("balance weight time needs timings of a run: use it with fix "
-                             "balance (or weight neigh here)", token=style)
-        raise unknown(f"{what} weight style", style, styles)
-    factor = number(args[2], f"the {what} weight {style} factor")
-    if not 0.0 <= factor <= 1.0:
-        raise InputError(f"{what} weight {style}: factor must be in [0, 1], got {args[2]}",
-                         token=args[2])
-    return style, factor
+    from ..domain.balance import check_weight
+    weight = (args[1], number(args[2], f"the {what} weight factor"))
+    check_weight(weight, what, styles, factor_token=args[2])
+    return weight
 
 
 def balance_dims(dims: str, what: str) -> str:

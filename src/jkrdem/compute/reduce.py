@@ -91,8 +91,12 @@ class Reduce(Compute):
                 -np.inf if largest else np.inf)
             value = float(extreme(sim, float(own), largest))
             return value if np.isfinite(value) else float("nan")
-        part = {"sum": a.sum, "ave": a.sum, "sumsq": lambda: np.dot(a, a),
-                "avesq": lambda: np.dot(a, a)}.get(m, lambda: np.abs(a).sum())()
+        if m in ("sum", "ave"):
+            part = a.sum()
+        elif m in ("sumsq", "avesq"):
+            part = np.dot(a, a)
+        else:
+            part = np.abs(a).sum()
         summed, count = total(sim, np.array([float(part), float(a.size)]))
         if m.startswith("sum"):
             return float(summed)

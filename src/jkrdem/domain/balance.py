@@ -26,7 +26,7 @@ import time
 
 import numpy as np
 
-from ..core.errors import InputError
+from ..core.errors import InputError, unknown
 from ..integrate.fixes import Fix
 
 BINS = 4096
@@ -40,18 +40,29 @@ PAIR_COST = 0.6
 WEIGHTS = ("neigh", "time")
 
 
+def check_weight(weight: tuple[str, float] | None, what: str, styles=WEIGHTS,
+                 factor_token: str | None = None) -> None:
+    """A ``weight style factor`` of ``what`` (``fix balance``, ``balance``), or InputError
+    (``factor_token``: the factor as the script wrote it)."""
+    if weight is None:
+        return
+    style, factor = weight
+    if style not in styles:
+        if style == "time" and what == "balance":
+            raise InputError("balance weight time needs timings of a run: use it with fix "
+                             "balance (or weight neigh here)", token=style)
+        raise unknown(f"{what} weight style", style, styles)
+    if not 0.0 <= factor <= 1.0:
+        token = factor_token or str(factor)
+        raise InputError(f"{what} weight {style}: factor must be in [0, 1], got {token}",
+                         token=token)
+
+
 class FixBalance(Fix):
     def __init__(self, id: str, every: int, thresh: float, dims: str, group: str = "all",
                  weight: tuple[str, float] | None = None):
         super().__init__(id, group)
-        if weight is not None:
-            style, factor = weight
-            if style not in WEIGHTS:
-                raise InputError(f"fix balance: unknown weight style '{style}'", token=style,
-                                 allowed=WEIGHTS)
-            if not 0.0 <= factor <= 1.0:
-                raise InputError(f"fix balance: weight {style} factor must be in [0, 1], "
-                                 f"got {factor}", token=str(factor))
+        check_weight(weight, "fix balance")
         self.weight = weight
         if every < 0:
             raise InputError(f"fix balance: Nfreq must be >= 0, got {every}", token=str(every))
@@ -76,7 +87,7 @@ class FixBalance(Fix):
 
 
 def rebalance(domain, sim, fix: FixBalance) -> None:
-    """New cuts for ``domain.grid`` when the counts are out of balance (every rank calls it)."""
+    """New cuts for ``domain.grid`` when the loads are out of balance (every rank calls it)."""
     s = sim.state
     fix.last = sim.step
     weights = particle_weights(domain, sim, fix)
@@ -116,7 +127,7 @@ def particle_weights(domain, sim, fix: FixBalance) -> np.ndarray | None:
     style, factor = fix.weight
     s = sim.state
     if style == "neigh":
-        cost = 1.0 + PAIR_COST * pair_counts(domain, sim)
+        cost = neigh_cost(pair_counts(domain, sim))
     else:
         clock = (time.perf_counter(), domain.waited)
         last = fix._clock
@@ -129,15 +140,25 @@ def particle_weights(domain, sim, fix: FixBalance) -> np.ndarray | None:
     return (1.0 - factor) + factor * cost / (total / count)
 
 
+def neigh_cost(pairs: np.ndarray) -> np.ndarray:
+    """``weight neigh``'s cost of a particle with ``pairs`` pairs in the list."""
+    return 1.0 + PAIR_COST * pairs
+
+
+def _pairs_per_row(nl) -> np.ndarray:
+    """Each row's pairs in the half list, as i and as j."""
+    rows = nl.start.shape[0] - 1
+    return (np.diff(nl.start) + np.bincount(nl.j, minlength=rows)[:rows]).astype(np.float64)
+
+
 def pair_counts(domain, sim) -> np.ndarray:
     """Pairs of each owned particle in the current neighbour list (0 for one that came since
     it was built)."""
     s, nl = sim.state, sim.neighbor
     if domain.view is None or nl.n_pairs == 0:
         return np.zeros(s.n)
-    rows = nl.start.shape[0] - 1
-    per_row = np.diff(nl.start).astype(np.float64)
-    per_row += np.bincount(nl.j, minlength=rows)[:rows]
+    per_row = _pairs_per_row(nl)
+    rows = per_row.shape[0]
     if domain.rows_as_built(s):
         return per_row[:s.n]
     built = nl.built_ids()[:rows]
@@ -169,9 +190,12 @@ def balance_now(sim, axes: str, thresh: float, uniform: bool,
                      for a, p in enumerate(shape)])
 
     w = None
-    if weight is not None:
-        cost = _list_pair_counts(sim)
-        if cost.sum() > 0:
+    if weight is not None:      # by the last run's list (the cost of each particle 1 without)
+        nl = sim.neighbor
+        pairs = (_pairs_per_row(nl)[:sim.state.n] if nl.n_pairs and nl.describes(sim.state)
+                 else np.zeros(sim.state.n))
+        cost = neigh_cost(pairs)
+        if cost.size:
             w = (1.0 - weight[1]) + weight[1] * cost / cost.mean()
     before = _imbalance(grid(), x, w)
     if not uniform and before <= thresh:
@@ -191,14 +215,6 @@ def balance_now(sim, axes: str, thresh: float, uniform: bool,
     what = "count" if w is None else "weight"
     sim.log(f"balance: imbalance {before:.3f} -> {_imbalance(after, x, w):.3f} (largest "
             f"subdomain {what} / mean) on the {after.describe()} grid")
-
-
-def _list_pair_counts(sim) -> np.ndarray:
-    """Pairs of each particle in the list between runs (zeros before the first run)."""
-    s, nl = sim.state, sim.neighbor
-    if nl.n_pairs == 0 or not nl.describes(s):
-        return np.zeros(s.n)
-    return (np.diff(nl.start)[:s.n] + np.bincount(nl.j, minlength=s.n)[:s.n]).astype(float)
 
 
 def _quantiles(frac: np.ndarray, w: np.ndarray | None, q: np.ndarray) -> np.ndarray:

@@ -60,7 +60,6 @@ class Domain:
         self._deleted: list[np.ndarray] = []
         self._frozen: dict[str, np.ndarray] = {}   # fix vectors reduced at the last run's end
         self._contacts: dict | None = None          # contact totals of the last global view
-        self._flag, self._flag_out = np.zeros(1, np.int64), np.zeros(1, np.int64)
         self._value, self._value_out = np.zeros(1), np.zeros(1)
         self._moved, self._moved_out = np.zeros(8), np.zeros(8)
         self.relative = False         # the list's relative displacement test (set per run)
@@ -86,12 +85,6 @@ class Domain:
 
     def sum(self, value):
         return self._timed(self.comm.allreduce, value, op=self._mpi.SUM)
-
-    def any(self, flag: bool) -> bool:
-        """Whether any rank's ``flag`` is set (a buffer reduction: it is called every step)."""
-        self._flag[0] = 1 if flag else 0
-        self._timed(self.comm.Allreduce, self._flag, self._flag_out, op=self._mpi.MAX)
-        return bool(self._flag_out[0])
 
     def _max_buffered(self, value: float) -> float:
         self._value[0] = value
@@ -144,7 +137,7 @@ class Domain:
         self.partial = False
         width = nl.hist_len
         merged = merge_contacts([e[1] for e in everything], s.id, width)
-        nl.build(s, sim.box, sim.threads_now, drop_lost=True, carried=merged)
+        nl.build(s, sim.box, sim.threads_now, drop_lost=True, carried=[merged])
         self.view = None
         self._state_layout = -1
         # the next run starts from this run's cuts (moved by fix balance, as LAMMPS keeps them)
@@ -275,13 +268,14 @@ class Domain:
             must = True
         else:
             must, test = nl.rebuild_due(self.view)
+        # [must, |u|²max, -min u, max u]: one MAX reduction gives the global box
         buf = self._moved
         buf[0] = 1.0 if must else 0.0
         buf[1:] = -np.inf
         if test and not must:
             stats = sim.moved_stats
             if stats is None:
-                stats = kernels.displacement_stats(s.x, nl.x_ref[:s.n])
+                stats = cells.displacement_stats(s.x, nl.x_ref[:s.n])
             buf[1] = stats[0]
             buf[2:5] = -stats[1:4]
             buf[5:8] = stats[4:7]
@@ -291,8 +285,8 @@ class Domain:
             return True
         if not test:
             return False
-        spread = float(np.sum((out[5:8] + out[2:5]) ** 2)) if out[5] > -np.inf else 0.0
-        return bool(cells.must_rebuild(out[1], spread, nl.skin * nl.skin, self.relative))
+        stats = np.concatenate((out[1:2], -out[2:5], out[5:8]))
+        return bool(cells.must_rebuild_from(stats, nl.skin * nl.skin, self.relative))
 
     def rebuild(self, sim, drop_lost: bool = False) -> None:
         s, box, nl = sim.state, sim.box, sim.neighbor
@@ -417,7 +411,7 @@ class Domain:
             buf = np.empty((rows.shape[0], 6))
             incoming.append((rows, buf))
             requests.append(self.comm.Irecv(buf, source=r, tag=_TAG_REVERSE))
-        outgoing = []
+        outgoing = []       # the send buffers live until Waitall
         for r, offset, count in self._recv:
             buf = kernels.pack_forces(view.f, view.torque, view.nlocal + offset, count)
             outgoing.append(buf)

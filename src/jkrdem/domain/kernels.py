@@ -109,21 +109,3 @@ def unpack_motion(x, v, omega, first, buf):
             v[i, d] = buf[k, 3 + d]
             omega[i, d] = buf[k, 6 + d]
 
-
-@njit(cache=True)
-def displacement_stats(x, x_ref):
-    """|u|²max and the box of the displacements u = x − x_ref (min x, y, z, max x, y, z), as
-    the drift's ``initial_integrate_check`` gives them, for a step whose drift did not."""
-    stats = np.empty(7)
-    stats[0] = 0.0
-    stats[1:4] = np.inf
-    stats[4:7] = -np.inf
-    for i in range(x.shape[0]):
-        u2 = 0.0
-        for d in range(3):
-            u = x[i, d] - x_ref[i, d]
-            u2 += u * u
-            stats[1 + d] = min(stats[1 + d], u)
-            stats[4 + d] = max(stats[4 + d], u)
-        stats[0] = max(stats[0], u2)
-    return stats

@@ -126,6 +126,10 @@ class NVESphere(Fix):
 
     moves_particles = True
 
+    def __init__(self, id: str, group: str = "all"):
+        super().__init__(id, group)
+        self._stats = np.zeros(7)     # the drift's |u|²max and box of u (Domain.needs_rebuild)
+
     def initial_integrate(self, sim) -> None:
         kernel, args = self._drift_call(sim)
         if kernel is kernels.initial_integrate_check:
@@ -159,8 +163,6 @@ class NVESphere(Fix):
             x_ref = (self._owned_reference(x_ref, s.n) if sim.domain.rows_as_built(s)
                      else x_ref[:0])
         fresh = self._fresh = sim.step_plan.drift_check and x_ref.shape == s.x.shape
-        if getattr(self, "_stats", None) is None:
-            self._stats = np.zeros(7)
         if fresh:
             ref_lo, ref_hi = self._reference_box(x_ref)
         else:       # displacements not tracked: every particle is checked

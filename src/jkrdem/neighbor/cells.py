@@ -375,10 +375,20 @@ def must_rebuild(dmax_sq, spread_sq, skin_sq, relative):
     return bound > skin_sq
 
 
+@njit(cache=True, inline="always")
+def must_rebuild_from(stats, skin_sq, relative):
+    """``must_rebuild`` from :func:`displacement_stats` (or their reduction over MPI ranks)."""
+    spread = 0.0
+    if stats[4] >= stats[1]:        # some displacement: else the box is empty
+        spread = ((stats[4] - stats[1]) ** 2 + (stats[5] - stats[2]) ** 2
+                  + (stats[6] - stats[3]) ** 2)
+    return must_rebuild(stats[0], spread, skin_sq, relative)
+
+
 @njit(cache=True, parallel=True)
-def displacement_check(x, x_ref, skin_sq, relative):
-    """``must_rebuild`` for the displacements since ``x_ref`` (when the drift did not test
-    them already)."""
+def displacement_stats(x, x_ref):
+    """|u|²max and the box of the displacements u = x − x_ref (min x, y, z, max x, y, z), as
+    the drift's ``initial_integrate_check`` writes them."""
     dmax = 0.0
     l0 = l1 = l2 = np.inf
     h0 = h1 = h2 = -np.inf
@@ -393,5 +403,11 @@ def displacement_check(x, x_ref, skin_sq, relative):
         h0 = max(h0, d0)
         h1 = max(h1, d1)
         h2 = max(h2, d2)
-    spread = (h0 - l0) ** 2 + (h1 - l1) ** 2 + (h2 - l2) ** 2 if x.shape[0] else 0.0
-    return must_rebuild(dmax, spread, skin_sq, relative)
+    return np.array([dmax, l0, l1, l2, h0, h1, h2])
+
+
+@njit(cache=True)
+def displacement_check(x, x_ref, skin_sq, relative):
+    """``must_rebuild`` for the displacements since ``x_ref`` (when the drift did not test
+    them already)."""
+    return must_rebuild_from(displacement_stats(x, x_ref), skin_sq, relative)

@@ -154,10 +154,8 @@ class NeighborList:
         n = state.n
         rows_kept = (carried is None and self._layout_built == state.layout_version
                      and self.n_pairs > 0)
-        if isinstance(carried, list):
+        if carried is not None:
             old = carried
-        elif carried is not None:
-            old = [carried]
         else:
             old = ((self.start, self.j, self.hist) if rows_kept
                    else [self._collect_by_saved_ids()])
