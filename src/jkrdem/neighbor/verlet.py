@@ -197,7 +197,7 @@ class NeighborList:
             found = carry.restore_in_place(old_start, old_j, old_hist, self.start, self.j,
                                            self.flip, self.hist) if expected else 0
         else:
-            expected, found = self._carry_parts(state, old, n if owned is None else owned)
+            expected, found = self._carry_parts(state, old, owned)
         if found != expected and not drop_lost:
             raise SimulationError(
                 f"{expected - found} contacts lost their history at a neighbour rebuild, "
@@ -214,10 +214,13 @@ class NeighborList:
         self._steps_since_build = 0
         self.builds += 1
 
-    def _carry_parts(self, state, parts, owned: int) -> tuple[int, int]:
+    def _carry_parts(self, state, parts, owned: int | None) -> tuple[int, int]:
         """History of ``parts`` into the new list: through an id -> row table where the ids
         allow one, else merged by key and found by binary search. Returns (rows that had to
         find a home, rows that found one)."""
+        # over MPI (``owned`` given) a contact is this rank's when its lower id is owned
+        lower_owned = owned is not None
+        owned = state.n if owned is None else owned
         parts = [p for p in parts if p[0].shape[0]]
         if not parts:       # a first build: its start-up need not load the kernels
             return 0, 0
@@ -228,11 +231,11 @@ class NeighborList:
             expected = found = 0
             for keys, rows, low_first in parts:
                 e, f = carry.place(self.start, self.j, ids, owned, lo, table, keys, rows,
-                                   low_first, self.flip, self.hist, filled, owned < state.n)
+                                   low_first, self.flip, self.hist, filled, lower_owned)
                 expected, found = expected + e, found + f
             return expected, found
         keys, rows, low_first = carry.merge(parts, ids[:owned], self.hist_len,
-                                            lower_owned=owned < state.n)
+                                            lower_owned=lower_owned)
         found = carry.restore(self.start, self.j, ids, keys, rows, low_first, self.flip,
                               self.hist) if keys.shape[0] else 0
         return keys.shape[0], found
