@@ -5,6 +5,7 @@ import numpy as np
 
 from jkrdem.contact.history import ACTIVE, BOND, FLIP_ON_SWAP, HIST_LEN
 from jkrdem.neighbor import carry
+from jkrdem.neighbor.owned import lower_keeps_array
 
 
 def _list(n, rng, pairs_per_row=4):
@@ -82,15 +83,18 @@ def test_place_keeps_the_first_copy_and_skips_other_ranks_contacts():
     assert (e1, f1, e2, f2) == (hist.shape[0], hist.shape[0], 0, 0)
     assert np.array_equal(out, hist)
     # with only the first 10 rows owned, a pair of two later rows is another rank's, and so
-    # (with lower_owned, over MPI) is one whose lower id is a later row
+    # (with keeper_owned, over MPI) is one whose keeper is a later row
     rows_i = np.repeat(np.arange(n), np.diff(start))
     owned = 10
-    for lower_owned, mine in ((False, (rows_i < owned) | (j < owned)),
-                              (True, np.minimum(rows_i, j) < owned)):
+    low, high = np.minimum(rows_i, j), np.maximum(rows_i, j)      # rows: ids less one
+    keeper = np.where(lower_keeps_array(low + 1, high + 1), low, high)
+    assert 0 < int((keeper == low).sum()) < keeper.size           # both ends keep some
+    for keeper_owned, mine in ((False, (rows_i < owned) | (j < owned)),
+                               (True, keeper < owned)):
         out[:] = 0.0
         filled[:] = False
         expected, found = carry.place(start, j, ids, owned, lo, table, *own, flip, out, filled,
-                                      lower_owned)
+                                      keeper_owned)
         assert expected == found == int(mine.sum())
         assert np.all(out[~mine] == 0.0)
 

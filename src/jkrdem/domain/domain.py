@@ -15,9 +15,9 @@ run, at every neighbour-list build (:meth:`Domain.rebuild`):
 Between builds ghost positions, velocities and spins travel to the ghosts
 (:meth:`Domain.forward`) and, after the contact forces, the ghosts' forces and torques back to
 their owners (:meth:`Domain.reverse`). A pair of an owned and a ghost particle is computed on
-one rank only, the one that owns its particle of the lower id (LAMMPS' ``newton on``), which
-alone keeps its history; so a pair across a boundary feels the force it would on one rank (up
-to the order of summation).
+one rank only, the one that owns its keeper (one of its two particles, picked by a hash of
+their ids: ``neighbor/owned.py``; LAMMPS' ``newton on``), which alone keeps its history; so a
+pair across a boundary feels the force it would on one rank (up to the order of summation).
 """
 from __future__ import annotations
 

@@ -3,7 +3,7 @@
 They live in the rows just past the owned ones, in the state's own buffers
 (:meth:`ParticleState.with_extra_rows`), so the contact kernel reads owned and ghost rows as
 one set of arrays without a copy of the owned ones. The list over that set keeps the pairs
-whose lower-id particle is owned (``neighbor.owned.drop_ghost_pairs``): each pair of an owned
+whose keeper is owned (``neighbor.owned.drop_ghost_pairs``): each pair of an owned
 and a ghost particle is computed on one of its two ranks, and the force on the ghost goes back
 to its owner (LAMMPS' ``newton on`` across subdomains).
 """

@@ -20,6 +20,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..contact.history import ACTIVE, BOND
+from .owned import lower_keeps, lower_keeps_array
 
 
 @njit(cache=True, inline="always")
@@ -157,11 +158,10 @@ def row_table(ids):
     return lo, table, True
 
 
-def merge(parts, owned_ids: np.ndarray, width: int, lower_owned: bool = False):
+def merge(parts, owned_ids: np.ndarray, width: int, keeper_owned: bool = False):
     """One sorted (keys, rows, low_first) from several, the first copy of a key winning,
-    keeping the contacts of an owned particle (with ``lower_owned``, those whose lower-id
-    particle is owned: an MPI rank's, ``neighbor/owned.py``) (the keyed way for
-    :func:`restore`)."""
+    keeping the contacts of an owned particle (with ``keeper_owned``, those whose keeper is
+    owned: an MPI rank's, ``neighbor/owned.py``) (the keyed way for :func:`restore`)."""
     parts = [p for p in parts if p[0].shape[0]]
     if not parts:
         return (np.zeros(0, dtype=np.int64), np.zeros((0, width)), np.zeros(0, dtype=np.bool_))
@@ -170,9 +170,12 @@ def merge(parts, owned_ids: np.ndarray, width: int, lower_owned: bool = False):
     low = np.concatenate([p[2] for p in parts])
     keys, first = np.unique(keys, return_index=True)
     rows, low = rows[first], low[first]
-    mine = np.isin(keys >> 32, owned_ids)
-    if not lower_owned:
-        mine |= np.isin(keys & 0xFFFFFFFF, owned_ids)
+    low_ids, high_ids = keys >> 32, keys & 0xFFFFFFFF
+    if keeper_owned:
+        mine = np.isin(np.where(lower_keeps_array(low_ids, high_ids), low_ids, high_ids),
+                       owned_ids)
+    else:
+        mine = np.isin(low_ids, owned_ids) | np.isin(high_ids, owned_ids)
     return keys[mine], rows[mine], low[mine]
 
 
@@ -186,18 +189,23 @@ def _row_of(table, lo, pid):
 
 @njit(cache=True)
 def place(nl_start, nl_j, ids, owned, lo, table, keys, rows, low_first, flip, hist, filled,
-          lower_owned):
+          keeper_owned):
     """Put one part's rows into the new list (rows ``< owned`` are this rank's particles; a
     contact with neither end among them is another rank's and skipped, and with
-    ``lower_owned`` one whose lower-id particle is not, ``neighbor/owned.py``). An entry already
+    ``keeper_owned`` one whose keeper is not, ``neighbor/owned.py``). An entry already
     ``filled`` by an earlier part keeps its row. Returns (rows that had to find a home, rows
     that found one), counting a second copy of a placed contact in neither."""
     expected = 0
     found = 0
     for c in range(keys.shape[0]):
-        ra = _row_of(table, lo, keys[c] >> 32)
-        rb = _row_of(table, lo, keys[c] & 0xFFFFFFFF)
-        if not ((0 <= ra < owned) or (not lower_owned and 0 <= rb < owned)):
+        low_id, high_id = keys[c] >> 32, keys[c] & 0xFFFFFFFF
+        ra = _row_of(table, lo, low_id)
+        rb = _row_of(table, lo, high_id)
+        if keeper_owned:
+            keeper = ra if lower_keeps(low_id, high_id) else rb
+            if not 0 <= keeper < owned:
+                continue
+        elif not ((0 <= ra < owned) or (0 <= rb < owned)):
             continue
         expected += 1
         if ra < 0 or rb < 0:

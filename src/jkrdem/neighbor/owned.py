@@ -1,25 +1,54 @@
 """The list of an MPI rank: its owned rows first, ghost copies of other ranks' particles after
 (``domain/ghosts.py``). Each pair is computed on one rank only (LAMMPS' ``newton on``): the
-rank that owns its particle of the lower id; the force on a ghost goes back to its owner
-(``Domain.reverse``)."""
+rank that owns the pair's *keeper*, one of its two particles picked by a fixed hash of their
+ids (:func:`lower_keeps`); the force on a ghost goes back to its owner (``Domain.reverse``),
+and the keeper's rank alone holds the pair's history.
+
+Why a hash and not the lower id: ids usually follow space (a lattice, a data file written
+layer by layer, insertion in order), so every pair across a boundary would have its lower id
+on the same side and one rank would compute them all (measured: a 2 x 50k bed split in y
+spent 1.6 s of its 28 s more on one rank, and the other waited for it). The hash gives each
+side about half, whatever the numbering, and is the same on every rank and rank count."""
 import numpy as np
 from numba import njit
 
+# odd 64-bit multipliers (Fibonacci hashing): the top bit of the product of an id and one of
+# them changes with every bit of the id
+_MIX_LOW = np.uint64(0x9E3779B97F4A7C15)
+_MIX_HIGH = np.uint64(0xC2B2AE3D27D4EB4F)
+_TOP = np.uint64(63)
+
 
 @njit(cache=True, inline="always")
-def _computed_here(i, jj, ids, nlocal):
-    return (i if ids[i] < ids[jj] else jj) < nlocal
+def lower_keeps(low, high):
+    """Whether the lower id ``low`` is the keeper of the pair (``low`` < ``high``)."""
+    h = (np.uint64(low) * _MIX_LOW) ^ (np.uint64(high) * _MIX_HIGH)
+    return (h >> _TOP) == np.uint64(0)
+
+
+def lower_keeps_array(low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """:func:`lower_keeps` for arrays of id pairs (numpy; the same bits)."""
+    h = (low.astype(np.uint64) * _MIX_LOW) ^ (high.astype(np.uint64) * _MIX_HIGH)
+    return (h >> _TOP) == 0
+
+
+@njit(cache=True, inline="always")
+def keeper_row(a, b, ids):
+    """Of rows ``a`` and ``b``, the one holding the pair's keeper."""
+    if ids[a] < ids[b]:
+        return a if lower_keeps(ids[a], ids[b]) else b
+    return b if lower_keeps(ids[b], ids[a]) else a
 
 
 @njit(cache=True)
 def drop_ghost_pairs(start, j, image, nlocal, ids):
-    """The half list of the pairs whose lower-id particle is owned (the other pairs are
-    another rank's: two ghosts, or an owned particle with a ghost of a lower id)."""
+    """The half list of the pairs whose keeper is owned (the other pairs are another rank's:
+    two ghosts, or an owned particle with a ghost that keeps the pair)."""
     n = start.shape[0] - 1
     keep = 0
     for i in range(n):
         for k in range(start[i], start[i + 1]):
-            if _computed_here(i, j[k], ids, nlocal):
+            if keeper_row(i, j[k], ids) < nlocal:
                 keep += 1
     if keep == start[n]:
         return start, j, image
@@ -30,7 +59,7 @@ def drop_ghost_pairs(start, j, image, nlocal, ids):
     for i in range(n):
         new_start[i] = m
         for k in range(start[i], start[i + 1]):
-            if _computed_here(i, j[k], ids, nlocal):
+            if keeper_row(i, j[k], ids) < nlocal:
                 new_j[m] = j[k]
                 new_image[m] = image[k]
                 m += 1

@@ -54,6 +54,10 @@ class NeighborList:
         self.sort_every = SORT_EVERY
         self.grids: Grids | None = None
         self._cell_factor = np.ones(0)   # cell edge / cutoff per collection, adapted per build
+        # entries per row the last scan found, ghost rows' pairs included (the next scan's
+        # regions are sized from it: sized from the list kept, a rank whose ghosts are a dense
+        # bed under its dilute cloud overflowed them at every build and scanned twice)
+        self._scanned_per_row = 8.0
         self._steps_since_build = 0
         self._steps_since_sort = -1     # -1: never sorted, so the first build sorts
         # rebuild on the relative displacement bound too (cells.must_rebuild): ``relative`` is
@@ -176,13 +180,14 @@ class NeighborList:
             if rows_kept:       # the rows are about to move: name the contacts by ids
                 old, rows_kept = [self._collect_by_saved_ids()], False
             self._sort(state, grids)
-        per_row = self.n_pairs / max(1, self.start.shape[0] - 1) if self.builds else 8.0
+        per_row = self._scanned_per_row
         if threads is None:
             threads = numba.get_num_threads()
         self.start, self.j, self.image, stats = cells.build_half_list(
             state.x, state.radius, grids, periodic, length, extra,
             _CHUNKS_PER_THREAD * threads if threads > 1 else 1, per_row, threads,
             self.start if rows_kept else None)
+        self._scanned_per_row = self.j.shape[0] / max(1, n)
         if owned is not None:
             self.start, self.j, self.image = owned_rows.drop_ghost_pairs(
                 self.start, self.j, self.image, owned, state.id)
@@ -218,8 +223,8 @@ class NeighborList:
         """History of ``parts`` into the new list: through an id -> row table where the ids
         allow one, else merged by key and found by binary search. Returns (rows that had to
         find a home, rows that found one)."""
-        # over MPI (``owned`` given) a contact is this rank's when its lower id is owned
-        lower_owned = owned is not None
+        # over MPI (``owned`` given) a contact is this rank's when its keeper is owned
+        keeper_owned = owned is not None
         owned = state.n if owned is None else owned
         parts = [p for p in parts if p[0].shape[0]]
         if not parts:       # a first build: its start-up need not load the kernels
@@ -231,11 +236,11 @@ class NeighborList:
             expected = found = 0
             for keys, rows, low_first in parts:
                 e, f = carry.place(self.start, self.j, ids, owned, lo, table, keys, rows,
-                                   low_first, self.flip, self.hist, filled, lower_owned)
+                                   low_first, self.flip, self.hist, filled, keeper_owned)
                 expected, found = expected + e, found + f
             return expected, found
         keys, rows, low_first = carry.merge(parts, ids[:owned], self.hist_len,
-                                            lower_owned=lower_owned)
+                                            keeper_owned=keeper_owned)
         found = carry.restore(self.start, self.j, ids, keys, rows, low_first, self.flip,
                               self.hist) if keys.shape[0] else 0
         return keys.shape[0], found
