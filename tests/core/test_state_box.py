@@ -36,6 +36,29 @@ def test_permute_moves_every_field_and_by_id_undoes_it():
         assert np.array_equal(s.by_id(name), arr)
 
 
+@pytest.mark.parametrize("keep_order", [True, False])
+def test_remove_takes_every_field_along_in_either_order(keep_order):
+    rng = np.random.default_rng(3)
+    s = ParticleState()
+    s.add(rng.random((40, 3)), radius=rng.random(40) + 0.5, density=2.0)
+    s.add_field("extra", (2,))
+    s.field("extra")[:] = rng.random((40, 2))
+    before = {name: s.by_id(name) for name in ("x", "radius", "extra")}
+    gone = np.array([0, 3, 4, 17, 38, 39])
+    gone_ids = s.id[gone].copy()
+    version = s.layout_version
+    s.remove(gone, keep_order=keep_order)
+    assert s.n == 34 and s.layout_version > version
+    kept = ~np.isin(np.arange(1, 41), gone_ids)
+    assert np.array_equal(np.sort(s.id), np.arange(1, 41)[kept])
+    for name, values in before.items():
+        assert np.array_equal(s.by_id(name), values[kept])
+    if keep_order:
+        assert np.all(np.diff(s.id) > 0)
+    else:   # the holes below the new end took the survivors past it, in order
+        assert list(s.id[[0, 3, 4, 17]]) == [35, 36, 37, 38]
+
+
 def test_duplicate_ids_refused():
     s = ParticleState()
     s.add([[0, 0, 0]], 1.0, 1.0, ids=[5])

@@ -195,16 +195,26 @@ class ParticleState:
             arr[: self.n] = arr[: self.n][order]
         self.layout_version += 1
 
-    def remove(self, rows) -> None:
-        """Delete the particles at ``rows``; the others keep their order and every per-atom
-        field (group bits, wall histories, fix data) goes with its particle."""
+    def remove(self, rows, keep_order: bool = True) -> None:
+        """Delete the particles at ``rows``; every per-atom field (group bits, wall histories,
+        fix data) goes with its particle. The others keep their order unless not
+        ``keep_order``: then the last survivors fill the holes, which moves a few rows instead
+        of all of them (MPI migration, where a rank's leavers are spread through its rows)."""
         gone = np.zeros(self.n, dtype=bool)
         gone[np.asarray(rows, dtype=np.int64)] = True
         if not gone.any():
             return
-        keep = np.flatnonzero(~gone)
-        self.permute(np.concatenate([keep, np.flatnonzero(gone)]))
-        self.n = keep.size
+        left = self.n - int(gone.sum())
+        if keep_order:
+            keep = np.flatnonzero(~gone)
+            self.permute(np.concatenate([keep, np.flatnonzero(gone)]))
+        else:
+            holes = np.flatnonzero(gone[:left])
+            movers = left + np.flatnonzero(~gone[left:])
+            for arr in self._arrays.values():
+                arr[holes] = arr[movers]
+            self.layout_version += 1
+        self.n = left
         self._refresh_views()
 
     def renumber(self) -> np.ndarray:

@@ -336,7 +336,7 @@ class Domain:
                 sends[int(r)] = (_copy_rows(s, rows), tuple(c[sel] for c in contacts), deleted)
         received = self._timed(self.comm.alltoall, sends)
         if leaving.any():
-            s.remove(np.flatnonzero(leaving))
+            s.remove(np.flatnonzero(leaving), keep_order=False)
         parts = []
         for rows, their_contacts, _ in received:
             if rows is not None:
