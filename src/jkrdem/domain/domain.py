@@ -352,7 +352,13 @@ class Domain:
             return
         self._sorted_at = step
         lo, hi = s.x.min(axis=0), s.x.max(axis=0)
-        edge = max(float((hi - lo).max()) / 64.0, 1e-300)
+        # the cells of the last list's finest grid, the order a one-process sort gives (a
+        # coarser order cost a 2 x 50k bed ~2% in the contact kernel)
+        if nl.grids is not None and nl.grids.size is not None:
+            edge = float(nl.grids.size.min())
+        else:
+            edge = float((hi - lo).max()) / 64.0
+        edge = max(edge, 1e-300)
         cell = np.floor((s.x - lo) / edge).astype(np.int64)
         order = np.lexsort((cell[:, 0], cell[:, 1], cell[:, 2]))
         s.permute(order)
