@@ -44,9 +44,20 @@ def ghost_rows(x, brick_lo, brick_hi, length, periodic, me, cutoff):
         for r in range(nranks):
             if r == me:
                 continue
+            # an axis the brick spans whole (not cut, or one slab of a periodic axis) leaves
+            # every particle within reach along it: only the cut axes are measured
+            span = np.empty(3, dtype=np.bool_)
+            for a in range(3):
+                lo, hi = brick_lo[r, a], brick_hi[r, a]
+                if periodic[a]:
+                    span[a] = hi - lo >= length[a]
+                else:           # the outer bricks of a cut open axis reach to one infinity
+                    span[a] = lo == -np.inf and hi == np.inf
             for i in range(n):
                 near = True
                 for a in range(3):
+                    if span[a]:
+                        continue
                     lo, hi = brick_lo[r, a], brick_hi[r, a]
                     d = max(lo - x[i, a], x[i, a] - hi, 0.0)
                     if periodic[a]:

@@ -43,25 +43,19 @@ def keeper_row(a, b, ids):
 @njit(cache=True)
 def drop_ghost_pairs(start, j, image, nlocal, ids):
     """The half list of the pairs whose keeper is owned (the other pairs are another rank's:
-    two ghosts, or an owned particle with a ghost that keeps the pair)."""
+    two ghosts, or an owned particle with a ghost that keeps the pair). One pass, compacting
+    ``start``, ``j`` and ``image`` in place (the list build's fresh arrays); returns them cut
+    to the pairs kept."""
     n = start.shape[0] - 1
-    keep = 0
-    for i in range(n):
-        for k in range(start[i], start[i + 1]):
-            if keeper_row(i, j[k], ids) < nlocal:
-                keep += 1
-    if keep == start[n]:
-        return start, j, image
-    new_start = np.empty_like(start)
-    new_j = np.empty(keep, dtype=j.dtype)
-    new_image = np.empty(keep, dtype=image.dtype)
     m = 0
+    row_end = start[0]
     for i in range(n):
-        new_start[i] = m
-        for k in range(start[i], start[i + 1]):
+        k0, row_end = row_end, start[i + 1]     # start[i + 1] is overwritten below
+        start[i] = m
+        for k in range(k0, row_end):
             if keeper_row(i, j[k], ids) < nlocal:
-                new_j[m] = j[k]
-                new_image[m] = image[k]
+                j[m] = j[k]
+                image[m] = image[k]
                 m += 1
-    new_start[n] = m
-    return new_start, new_j, new_image
+    start[n] = m
+    return start, j[:m], image[:m]

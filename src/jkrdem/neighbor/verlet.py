@@ -165,7 +165,7 @@ class NeighborList:
                    else [self._collect_by_saved_ids()])
         periodic = box.periodic
         any_periodic = bool(periodic.any())
-        if any_periodic:
+        if any_periodic and owned is None:   # over MPI the domain wrapped every row already
             cells.wrap_periodic(state.x, state.image, box.lo, box.length, periodic)
         box.shrink_wrap(state.x, state.radius)
         length = box.length
