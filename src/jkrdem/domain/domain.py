@@ -351,16 +351,15 @@ class Domain:
         if nl.sort_every <= 0 or step - self._sorted_at < nl.sort_every or s.n < 2:
             return
         self._sorted_at = step
-        lo, hi = s.x.min(axis=0), s.x.max(axis=0)
-        # the cells of the last list's finest grid, the order a one-process sort gives (a
-        # coarser order cost a 2 x 50k bed ~2% in the contact kernel)
-        if nl.grids is not None and nl.grids.size is not None:
-            edge = float(nl.grids.size.min())
+        if nl.grids is not None:
+            # the cells of the last list's finest grid, as one process sorts (a coarser order
+            # cost a 2 x 50k bed ~2% in the contact kernel)
+            order = cells.finest_cell_order(s.x, nl.grids)
         else:
-            edge = float((hi - lo).max()) / 64.0
-        edge = max(edge, 1e-300)
-        cell = np.floor((s.x - lo) / edge).astype(np.int64)
-        order = np.lexsort((cell[:, 0], cell[:, 1], cell[:, 2]))
+            lo, hi = s.x.min(axis=0), s.x.max(axis=0)
+            edge = max(float((hi - lo).max()) / 64.0, 1e-300)
+            cell = np.floor((s.x - lo) / edge).astype(np.int64)
+            order = np.lexsort((cell[:, 0], cell[:, 1], cell[:, 2]))
         s.permute(order)
 
     def _borders(self, s) -> dict[str, np.ndarray]:

@@ -68,6 +68,14 @@ def counting_sort(cell, ncells):
     return cell_start, members, pos
 
 
+def finest_cell_order(x, grids):
+    """The row order that sorts ``x`` by cell of the finest grid of ``grids`` (stable within a
+    cell; positions outside the grid count in its edge cells): neighbours close in memory."""
+    fine = global_cells(x, np.zeros(x.shape[0], dtype=np.int64), grids.lo, grids.inv_size[:1],
+                        grids.ncell[:1], grids.offset[:2])
+    return counting_sort(fine, int(grids.offset[1]))[1]
+
+
 @njit(cache=True, parallel=True)
 def wrap_periodic(x, image, lo, length, periodic):
     """Map positions back into the box on periodic axes, counting image crossings."""

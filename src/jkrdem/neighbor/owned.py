@@ -26,10 +26,13 @@ def lower_keeps(low, high):
     return (h >> _TOP) == np.uint64(0)
 
 
-def lower_keeps_array(low: np.ndarray, high: np.ndarray) -> np.ndarray:
-    """:func:`lower_keeps` for arrays of id pairs (numpy; the same bits)."""
-    h = (low.astype(np.uint64) * _MIX_LOW) ^ (high.astype(np.uint64) * _MIX_HIGH)
-    return (h >> _TOP) == 0
+@njit(cache=True)
+def lower_keeps_array(low, high):
+    """:func:`lower_keeps` for arrays of id pairs."""
+    out = np.empty(low.shape[0], dtype=np.bool_)
+    for k in range(low.shape[0]):
+        out[k] = lower_keeps(low[k], high[k])
+    return out
 
 
 @njit(cache=True, inline="always")

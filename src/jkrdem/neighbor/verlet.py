@@ -274,9 +274,7 @@ class NeighborList:
 
     def _sort(self, state: ParticleState, grids: Grids) -> None:
         """Order the particles by cell of the finest grid, so neighbours sit close in memory."""
-        fine = cells.global_cells(state.x, np.zeros(state.n, dtype=np.int64), grids.lo,
-                                  grids.inv_size[:1], grids.ncell[:1], grids.offset[:2])
-        order = cells.counting_sort(fine, int(grids.offset[1]))[1]
+        order = cells.finest_cell_order(state.x, grids)
         state.permute(order)
         grids.coll = grids.coll[order]
         self._steps_since_sort = 0
