@@ -1,23 +1,19 @@
 """Which rank computes a pair across a subdomain boundary (neighbor/owned.py)."""
 import numpy as np
-from numba import njit
 
 from jkrdem.neighbor.owned import drop_ghost_pairs, lower_keeps, lower_keeps_array
 
 
-@njit(cache=True)
-def _scalar(low, high):
-    out = np.empty(low.shape[0], dtype=np.bool_)
-    for k in range(low.shape[0]):
-        out[k] = lower_keeps(low[k], high[k])
-    return out
-
-
-def test_the_numba_and_numpy_keepers_agree():
+def test_the_keeper_is_the_top_bit_of_the_mixed_ids():
+    # the hash written out with Python's integers, modulo 2**64
     rng = np.random.default_rng(1)
-    low = rng.integers(1, 2 ** 31, 20000)
-    high = low + rng.integers(1, 2 ** 20, 20000)
-    assert np.array_equal(_scalar(low, high), lower_keeps_array(low, high))
+    low = rng.integers(1, 2 ** 31, 2000)
+    high = low + rng.integers(1, 2 ** 20, 2000)
+    mask = (1 << 64) - 1
+    expected = [((int(a) * 0x9E3779B97F4A7C15 & mask) ^ (int(b) * 0xC2B2AE3D27D4EB4F & mask))
+                >> 63 == 0 for a, b in zip(low, high)]
+    assert np.array_equal(lower_keeps_array(low, high), expected)
+    assert bool(lower_keeps(int(low[0]), int(high[0]))) == expected[0]
 
 
 def test_pairs_across_a_boundary_split_about_evenly_whatever_the_numbering():
