@@ -26,7 +26,7 @@ from .core.units import get_units
 from .integrate import kernels
 from .neighbor import carry
 from .integrate.fixes import Fix
-from .integrate.plan import StepPlan, plan_step
+from .integrate.plan import StepPlan, adds_force_only, plan_step
 from .io.resume import ResumePoint
 from .neighbor import NeighborList
 from .parallel import ThreadAdvisor
@@ -550,7 +550,13 @@ class Simulation:
                 for out in gathered if self.writes_output else ():
                     getattr(out, what)(self)
 
+    def _forces_complete(self) -> None:
+        """Over MPI, the ghost forces of the last force computation added to their owners'."""
+        if self.domain is not None:
+            self.domain.finish_reverse()
+
     def _make_pending_kick(self) -> None:
+        self._forces_complete()
         if self.kick_pending:
             self.kick_pending = False
             for hook in self._hooks("final_integrate"):
@@ -712,7 +718,7 @@ class Simulation:
         s = self.state
         if self.domain is not None and self.pair is not None:
             self.pair.compute(self, update, self.domain.view)
-            self.domain.reverse()
+            self.domain.reverse(wait=False)
         elif self.pair is not None and s.n:
             self.pair.compute(self, update)
         else:
@@ -723,6 +729,10 @@ class Simulation:
         hooks = (self._hooks("post_force") if update else
                  [f.post_force for f in sorted(self.fixes.values(), key=lambda f: f.acts_last)
                   if type(f).post_force is not Fix.post_force])
+        domain = self.domain
+        if domain is not None and domain.reverse_pending and not (
+                update and all(adds_force_only(hook.__self__) for hook in hooks)):
+            domain.finish_reverse()     # a fix reads or overwrites the whole force
         for hook in hooks:
             hook(self, update)
 
@@ -761,9 +771,13 @@ class Simulation:
                 numba.set_num_threads(advice)
                 self.threads_now = advice
         self.moved_hint = self.bad_hint = self.moved_stats = None
-        for hook in self._hooks("initial_integrate"):
-            hook(self)
         domain = self.domain
+        starts = self._hooks("initial_integrate")
+        if domain is not None and domain.reverse_pending and (
+                len(starts) != 1 or starts[0].__self__ is not self.step_plan.integrator):
+            domain.finish_reverse()     # only the step plan's drift waits for the ghost forces
+        for hook in starts:
+            hook(self)
         for hook in self._hooks("pre_exchange"):
             if domain is not None and hook.__self__.needs_all_particles(self):
                 with domain.replicated(self):
@@ -789,14 +803,17 @@ class Simulation:
         self._compute_forces(update=True)
         finals = self._hooks("final_integrate")
         if not self.step_plan.defer_kick:
+            self._forces_complete()
             for hook in finals:
                 hook(self)
         self.step += 1
         self.time += self.dt
         ends = self._hooks("end_of_step")
         if self.step_plan.defer_kick:
-            # the kick waits for the next drift unless something looks at this step's end
+            # the kick waits for the next drift unless something looks at this step's end;
+            # over MPI the ghost forces wait with it (NVESphere.initial_integrate)
             if ends or self.step >= self._run_end or self.step >= self._output_step():
+                self._forces_complete()
                 for hook in finals:
                     hook(self)
             else:

@@ -93,3 +93,18 @@ def test_shrink_wrapped_axis_lets_particles_fly():
     sim.run(200)
     assert sim.extract("x")[0, 2] == pytest.approx(0.025)
     assert sim.box.hi[2] >= 0.0251 - 1e-3      # grown at the rebuilds
+
+
+def test_swap_trades_two_sets_of_rows_with_every_field():
+    rng = np.random.default_rng(5)
+    s = ParticleState()
+    s.add(rng.random((12, 3)), radius=rng.random(12) + 0.5, density=2.0)
+    s.add_field("extra", (2,))
+    s.field("extra")[:] = rng.random((12, 2))
+    before = {name: s.by_id(name) for name in ("x", "radius", "extra")}
+    version = s.layout_version
+    s.swap(np.array([0, 1, 5]), np.array([11, 7, 6]))
+    assert s.layout_version > version
+    assert list(s.id) == [12, 8, 3, 4, 5, 7, 6, 2, 9, 10, 11, 1]
+    for name, values in before.items():
+        assert np.array_equal(s.by_id(name), values)

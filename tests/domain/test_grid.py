@@ -36,3 +36,32 @@ def test_ghosts_go_to_the_bricks_within_the_cutoff_through_periodic_images():
     targets = g.ghost_targets(x, 0, 0.05)
     assert targets[0].size == 0
     assert targets[1].tolist() == [0, 1]
+
+
+def test_the_rows_other_ranks_need_become_the_last_rows():
+    """``Domain._border_rows_last``: the rows sent as ghosts end up as one block at the end
+    (the drift of the others need not wait for their ghost forces), each target list still
+    names the same particles, and rows move only to make the block."""
+    from types import SimpleNamespace
+
+    from jkrdem.core.state import ParticleState
+    from jkrdem.domain.domain import Domain
+    rng = np.random.default_rng(11)
+    s = ParticleState()
+    s.add(rng.random((30, 3)), radius=0.01, density=1.0)
+    targets = [np.array([2, 5, 29]), np.zeros(0, dtype=np.int64), np.array([5, 17, 28])]
+    sent_ids = [s.id[t].copy() for t in targets]
+    fake = SimpleNamespace(border=None)
+    moved = Domain._border_rows_last(fake, s, targets)
+    assert fake.border == (25, 30)
+    assert set(np.concatenate(moved)) == set(range(25, 30))
+    for ids, rows in zip(sent_ids, moved):
+        assert np.array_equal(s.id[rows], ids)
+    # rows 28 and 29 were border rows already; 2, 5, 17 traded with 25, 26, 27
+    assert list(s.id[[2, 5, 17]]) == [26, 27, 28] and list(s.id[28:]) == [29, 30]
+    version = s.layout_version
+    again = Domain._border_rows_last(fake, s, moved)
+    assert s.layout_version == version and fake.border == (25, 30)
+    assert all(np.array_equal(a, b) for a, b in zip(again, moved))
+    Domain._border_rows_last(fake, s, [np.zeros(0, dtype=np.int64)] * 3)
+    assert fake.border == (0, 0)

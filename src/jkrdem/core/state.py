@@ -195,6 +195,13 @@ class ParticleState:
             arr[: self.n] = arr[: self.n][order]
         self.layout_version += 1
 
+    def swap(self, a: np.ndarray, b: np.ndarray) -> None:
+        """Rows ``a[k]`` and ``b[k]`` trade places, every per-atom field with them (``a`` and
+        ``b`` disjoint): a few rows move instead of all of them."""
+        for arr in self._arrays.values():
+            arr[a], arr[b] = arr[b], arr[a]
+        self.layout_version += 1
+
     def remove(self, rows, keep_order: bool = True) -> None:
         """Delete the particles at ``rows``; every per-atom field (group bits, wall histories,
         fix data) goes with its particle. The others keep their order unless not

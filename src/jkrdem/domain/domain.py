@@ -67,6 +67,10 @@ class Domain:
         self.migrated = 0
         self.builds = 0
         self.forward_values = 0       # doubles received by forward communication in this run
+        self._reverse_pending = None  # ghost forces posted by reverse(wait=False), not added
+        # the owned rows other ranks hold as ghosts lie in rows border[0] .. border[1] - 1
+        # (the sort puts the slab along a cut at one end): only they get ghost forces
+        self.border = (0, 0)
         self.waited = 0.0             # seconds in MPI calls that wait for other ranks
         # the state holds this rank's particles only (in a run, outside the global views):
         # group functions and compute reduce then reduce over the ranks (domain/reduce.py)
@@ -364,7 +368,8 @@ class Domain:
 
     def _borders(self, s) -> dict[str, np.ndarray]:
         """Send each rank the owned particles it needs as ghosts; returns the ghosts received."""
-        targets = self.grid.ghost_targets(s.x, self.rank, self.cutoff)
+        targets = self._border_rows_last(s, self.grid.ghost_targets(s.x, self.rank,
+                                                                    self.cutoff))
         sends = [None] * self.size
         self._send = []
         for r, rows in enumerate(targets):
@@ -384,6 +389,26 @@ class Domain:
         if not chunks:
             return {name: getattr(s, name)[:0] for name in GHOST_FIELDS}
         return {name: np.concatenate([c[name] for c in chunks]) for name in GHOST_FIELDS}
+
+    def _border_rows_last(self, s, targets: list[np.ndarray]) -> list[np.ndarray]:
+        """The rows other ranks need as ghosts (``targets``, per rank) become the last owned
+        rows, :attr:`border`: the drift of the others need not wait for the ghost forces
+        (:meth:`reverse`). Each border row before them trades places with a non-border row
+        among them, so a few rows move and the cell order of the rest stays."""
+        n = s.n
+        border = np.zeros(n, dtype=bool)
+        for rows in targets:
+            border[rows] = True
+        first = n - int(np.count_nonzero(border))
+        self.border = (first, n) if first < n else (0, 0)
+        early = np.flatnonzero(border[:first])
+        if early.size == 0:
+            return targets
+        late = first + np.flatnonzero(~border[first:])
+        s.swap(early, late)
+        moved = np.arange(n)
+        moved[early], moved[late] = late, early
+        return [moved[rows] for rows in targets]
 
     def forward(self) -> None:
         """Ghost positions, velocities and spins from their owners (every step between builds)."""
@@ -405,12 +430,17 @@ class Domain:
                 kernels.unpack_motion(view.x, view.v, view.omega, base + offset, buf)
                 self.forward_values += buf.size
 
-    def reverse(self) -> None:
+    def reverse(self, wait: bool = True) -> None:
         """The contact forces and torques on ghosts to their owners, added to theirs (each
         pair is computed on one rank: ``neighbor/owned.py``), after every force computation.
-        The sends mirror :meth:`forward`'s; each rank adds what it receives in rank order."""
+        The sends mirror :meth:`forward`'s; each rank adds what it receives in rank order.
+
+        ``wait=False`` only posts the messages: the step goes on with work that needs no
+        ghost force (fixes that only add forces, the drift of the rows no other rank holds
+        as ghosts: :attr:`border`) and :meth:`finish_reverse` adds them when they are due. A
+        rank then waits for the slowest rank's contact forces only where it needs them,
+        instead of at the end of its own."""
         view = self.view
-        MPI = self._mpi
         requests, incoming = [], []
         for r, rows in self._send:
             buf = np.empty((rows.shape[0], 6))
@@ -421,7 +451,24 @@ class Domain:
             buf = kernels.pack_forces(view.f, view.torque, view.nlocal + offset, count)
             outgoing.append(buf)
             requests.append(self.comm.Isend(buf, dest=r, tag=_TAG_REVERSE))
-        self._timed(MPI.Request.Waitall, requests)
+        self._reverse_pending = (requests, incoming, outgoing)
+        if wait:
+            self.finish_reverse()
+
+    @property
+    def reverse_pending(self) -> bool:
+        return self._reverse_pending is not None
+
+    def finish_reverse(self) -> None:
+        """Wait for the ghost forces :meth:`reverse` posted and add them (nothing if none
+        are pending)."""
+        pending = self._reverse_pending
+        if pending is None:
+            return
+        self._reverse_pending = None
+        requests, incoming, _ = pending
+        self._timed(self._mpi.Request.Waitall, requests)
+        view = self.view
         for rows, buf in incoming:
             kernels.add_forces(view.f, view.torque, rows, buf)
 

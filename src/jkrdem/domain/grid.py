@@ -81,22 +81,35 @@ class Grid:
 
     def owner(self, x: np.ndarray) -> np.ndarray:
         """The rank owning each point of ``x`` (n, 3)."""
-        cuts = np.concatenate(self.cuts).astype(np.float64)
-        cut_start = np.concatenate([[0], np.cumsum([c.size for c in self.cuts])])
-        return kernels.owners(np.ascontiguousarray(x), self.lo, self.hi - self.lo,
-                              self.periodic, cuts, cut_start.astype(np.int64),
-                              np.array(self.shape, dtype=np.int64))
+        a = self._kernel_arrays()
+        return kernels.owners(np.ascontiguousarray(x), self.lo, a["length"], self.periodic,
+                              a["cuts"], a["cut_start"], a["shape"])
 
     def ghost_targets(self, x: np.ndarray, me: int, cutoff: float) -> list[np.ndarray]:
         """For each rank, the rows of ``x`` (particles owned by ``me``) within ``cutoff`` of its
         brick along every axis, through periodic images (none for ``me`` itself: its own
         periodic neighbours are found by the list's minimum image)."""
-        bricks = [self.brick(r) for r in range(self.size)]
-        start, rows = kernels.ghost_rows(np.ascontiguousarray(x),
-                                         np.array([b[0] for b in bricks]),
-                                         np.array([b[1] for b in bricks]), self.hi - self.lo,
-                                         self.periodic, me, float(cutoff))
+        a = self._kernel_arrays()
+        start, rows = kernels.ghost_rows(np.ascontiguousarray(x), a["brick_lo"], a["brick_hi"],
+                                         a["length"], self.periodic, me, float(cutoff))
         return [rows[start[r]:start[r + 1]] for r in range(self.size)]
+
+    def _kernel_arrays(self) -> dict[str, np.ndarray]:
+        """The grid as the kernels take it, made again only when ``balance`` gave new cuts (a
+        pour rebuilds every few steps: made each time, they cost ~0.1 ms a build)."""
+        cached = getattr(self, "_cache", None)
+        if cached is not None and all(c is k for c, k in zip(self.cuts, cached[0])):
+            return cached[1]
+        bricks = [self.brick(r) for r in range(self.size)]
+        sizes = [c.size for c in self.cuts]
+        arrays = {"cuts": np.concatenate(self.cuts).astype(np.float64),
+                  "cut_start": np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64),
+                  "shape": np.array(self.shape, dtype=np.int64),
+                  "length": self.hi - self.lo,
+                  "brick_lo": np.array([b[0] for b in bricks]),
+                  "brick_hi": np.array([b[1] for b in bricks])}
+        self._cache = (list(self.cuts), arrays)     # holds the cut arrays: ids stay unique
+        return arrays
 
     def describe(self) -> str:
         return f"{self.shape[0]} x {self.shape[1]} x {self.shape[2]}"

@@ -129,17 +129,55 @@ class NVESphere(Fix):
     def __init__(self, id: str, group: str = "all"):
         super().__init__(id, group)
         self._stats = np.zeros(7)     # the drift's |u|²max and box of u (Domain.needs_rebuild)
+        self._part_stats = np.zeros(7)  # the same of one part of the rows
 
     def initial_integrate(self, sim) -> None:
         kernel, args = self._drift_call(sim)
         if kernel is kernels.initial_integrate_check:
-            moved, bad = kernel(*args)
+            domain = sim.domain
+            if domain is not None and domain.reverse_pending:
+                moved, bad = self._drift_around_border(sim, args, domain)
+            else:
+                moved, bad = kernel(*args)
             sim.kick_pending = False
             sim.moved_hint = moved if self._fresh else None
             sim.moved_stats = self._stats if self._fresh else None
             sim.bad_hint = bad
         else:
             kernel(*args)
+
+    def _drift_around_border(self, sim, args: tuple, domain) -> tuple[bool, int]:
+        """Over MPI, with the other ranks' forces on this rank's border rows still on their
+        way (``Domain.reverse``): the rows outside ``domain.border`` drift first, then the
+        forces are added and the border rows drift. The same operations on every row as one
+        pass (the reductions are max and min, exact in any order), so the numbers are those
+        of waiting first."""
+        n = sim.state.n
+        b0, b1 = domain.border
+        stats = self._stats
+        stats[0] = 0.0
+        stats[1:4] = np.inf
+        stats[4:7] = -np.inf
+        part = self._part_stats
+        moved = False
+        bad = 0
+        for lo, hi in ((0, b0), (b1, n), (-1, -1), (b0, b1)):
+            if lo < 0:
+                domain.finish_reverse()
+                continue
+            if hi <= lo:
+                continue
+            rows = slice(lo, hi)
+            piece = [a[rows] for a in args[:8]] + list(args[8:10]) + [args[10][rows]]
+            _, piece_bad = kernels.initial_integrate_check(*piece, *args[11:-1], part)
+            bad |= piece_bad
+            stats[0] = max(stats[0], part[0])
+            stats[1:4] = np.minimum(stats[1:4], part[1:4])
+            stats[4:7] = np.maximum(stats[4:7], part[4:7])
+        if n:
+            spread = float(np.sum((stats[4:7] - stats[1:4]) ** 2))
+            moved = bool(kernels.must_rebuild(float(stats[0]), spread, args[11], args[12]))
+        return moved, bad
 
     def final_integrate(self, sim) -> None:
         kernel, args = self._kick_call(sim)
