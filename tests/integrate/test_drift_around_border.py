@@ -31,7 +31,7 @@ def _args(state, kick, high):
     box_lo, box_hi = x_ref.min(axis=0) - 1e-9, x_ref.max(axis=0) + 1e-9
     return (x, v, omega, f, torque, mass, radius, mask, 1, 1e-3, x_ref, 0.05 ** 2, True,
             lo, hi, box_lo, box_hi, kick, np.array([0.0, 0.0, -9.81]), 1 if kick else 0,
-            np.zeros(7))
+            np.zeros(7), 0, x.shape[0], False)
 
 
 def _state(rng, n):
@@ -42,7 +42,7 @@ def _state(rng, n):
             np.ones(n, dtype=np.int32), x_ref]
 
 
-@pytest.mark.parametrize("border", [(30, 50), (0, 12), (10, 25), (0, 50), (0, 0)])
+@pytest.mark.parametrize("border", [(30, 50), (0, 12), (10, 25), (0, 50), (0, 0), (50, 50)])
 @pytest.mark.parametrize("kick", [False, True])
 @pytest.mark.parametrize("high", [np.inf, 0.9])      # 0.9: some particle leaves a fixed box
 def test_the_split_drift_is_the_drift_after_waiting(border, kick, high):
@@ -55,18 +55,19 @@ def test_the_split_drift_is_the_drift_after_waiting(border, kick, high):
     waited.finish_reverse()
     args = _args(first, kick, high)
     moved, bad = kernels.initial_integrate_check(*args)
-    stats = args[-1].copy()
+    stats = args[-4].copy()
 
     second = [a.copy() for a in state]
     domain = PendingForces(second[3], second[4], border, df, 1e-3)
     nve = NVESphere("nve")
     sim = SimpleNamespace(state=SimpleNamespace(n=n))
-    moved2, bad2 = nve._drift_around_border(sim, _args(second, kick, high), domain)
+    split_args = _args(second, kick, high)
+    moved2, bad2 = nve._drift_around_border(sim, split_args, domain)
 
     assert not domain.reverse_pending
     for a, b in zip(first, second):
         assert np.array_equal(a, b)
-    assert np.array_equal(stats, nve._stats)
+    assert np.array_equal(stats, split_args[-4])
     assert (bool(moved), int(bad)) == (bool(moved2), int(bad2))
     if high < 1.0:
         assert bad == 1         # the case is one where the state check fires

@@ -129,7 +129,6 @@ class NVESphere(Fix):
     def __init__(self, id: str, group: str = "all"):
         super().__init__(id, group)
         self._stats = np.zeros(7)     # the drift's |u|²max and box of u (Domain.needs_rebuild)
-        self._part_stats = np.zeros(7)  # the same of one part of the rows
 
     def initial_integrate(self, sim) -> None:
         kernel, args = self._drift_call(sim)
@@ -154,29 +153,16 @@ class NVESphere(Fix):
         of waiting first."""
         n = sim.state.n
         b0, b1 = domain.border
-        stats = self._stats
-        stats[0] = 0.0
-        stats[1:4] = np.inf
-        stats[4:7] = -np.inf
-        part = self._part_stats
-        moved = False
-        bad = 0
+        head = args[:-3]
+        moved, bad = False, 0
+        pieces = 0
         for lo, hi in ((0, b0), (b1, n), (-1, -1), (b0, b1)):
             if lo < 0:
                 domain.finish_reverse()
-                continue
-            if hi <= lo:
-                continue
-            rows = slice(lo, hi)
-            piece = [a[rows] for a in args[:8]] + list(args[8:10]) + [args[10][rows]]
-            _, piece_bad = kernels.initial_integrate_check(*piece, *args[11:-1], part)
-            bad |= piece_bad
-            stats[0] = max(stats[0], part[0])
-            stats[1:4] = np.minimum(stats[1:4], part[1:4])
-            stats[4:7] = np.maximum(stats[4:7], part[4:7])
-        if n:
-            spread = float(np.sum((stats[4:7] - stats[1:4]) ** 2))
-            moved = bool(kernels.must_rebuild(float(stats[0]), spread, args[11], args[12]))
+            elif hi > lo or (pieces == 0 and lo == b0):     # no rows: the stats still reset
+                moved, piece_bad = kernels.initial_integrate_check(*head, lo, hi, pieces > 0)
+                bad |= piece_bad
+                pieces += 1
         return moved, bad
 
     def final_integrate(self, sim) -> None:
@@ -210,7 +196,7 @@ class NVESphere(Fix):
             s.x, s.v, s.omega, s.f, s.torque, s.mass, s.radius, s.mask, bit, sim.dt,
             x_ref if fresh else s.x, nl.skin * nl.skin if fresh else np.inf,
             nl.relative, *plan.bounds, ref_lo, ref_hi, sim.kick_pending, plan.gravity,
-            plan.gravity_bit, self._stats)
+            plan.gravity_bit, self._stats, 0, s.n, False)
 
     def _kick_call(self, sim) -> tuple:
         s = sim.state

@@ -117,7 +117,8 @@ def max_speed(v):
 # -- fused passes (integrate/plan.py decides when they apply) --------------------------------
 @njit(cache=True, parallel=True, error_model="numpy")
 def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit, dt, x_ref,
-                            skin_sq, relative, lo, hi, ref_lo, ref_hi, kick, g, gbit, stats):
+                            skin_sq, relative, lo, hi, ref_lo, ref_hi, kick, g, gbit, stats,
+                            start, stop, accumulate):
     """``initial_integrate``, the neighbour-list displacement test and the state check in one
     pass; with ``kick``, the last step's ``final_integrate_gravity`` (``g``, ``gbit``) first,
     particle by particle (the step loop deferred it: ``integrate/plan.py``), with the same
@@ -132,14 +133,22 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
     reaches beyond [lo, hi] must ``first_bad`` look at each particle.
 
     ``stats`` gets |u|²max and the box of the u (min x, y, z, max x, y, z): over MPI ranks the
-    test is made on their reduction (``Domain.needs_rebuild``)."""
+    test is made on their reduction (``Domain.needs_rebuild``).
+
+    Only rows ``start .. stop - 1`` move; with ``accumulate`` the displacement statistics and
+    the rebuild test cover those already in ``stats`` too (an MPI rank drifts its rows in two
+    parts: ``NVESphere._drift_around_border``), and the state check covers this part."""
     half = 0.5 * dt
     dmax = 0.0
     l0 = l1 = l2 = np.inf
     h0 = h1 = h2 = -np.inf
+    if accumulate:
+        dmax = stats[0]
+        l0, l1, l2 = stats[1], stats[2], stats[3]
+        h0, h1, h2 = stats[4], stats[5], stats[6]
     nan_sum = 0.0
     g0, g1, g2 = g[0], g[1], g[2]
-    for i in prange(x.shape[0]):
+    for i in prange(start, stop):
         m = mass[i]
         a = half / m if mask[i] & groupbit != 0 else 0.0
         b = 2.5 * a / (radius[i] * radius[i])
@@ -191,7 +200,7 @@ def initial_integrate_check(x, v, omega, f, torque, mass, radius, mask, groupbit
     stats[0] = dmax
     stats[1], stats[2], stats[3] = l0, l1, l2
     stats[4], stats[5], stats[6] = h0, h1, h2
-    if x.shape[0] == 0:
+    if stop <= start and not accumulate:
         return False, 0
     spread = (h0 - l0) ** 2 + (h1 - l1) ** 2 + (h2 - l2) ** 2
     inside = (nan_sum == 0.0 and ref_lo[0] + l0 >= lo[0] and ref_lo[1] + l1 >= lo[1]
