@@ -36,14 +36,20 @@ def test_permute_moves_every_field_and_by_id_undoes_it():
         assert np.array_equal(s.by_id(name), arr)
 
 
+def _state_with_an_extra_field(n: int, seed: int):
+    """n particles with random places and radii and a per-atom field of two columns; and
+    those three fields by id, to check that rows that moved took every field along."""
+    rng = np.random.default_rng(seed)
+    s = ParticleState()
+    s.add(rng.random((n, 3)), radius=rng.random(n) + 0.5, density=2.0)
+    s.add_field("extra", (2,))
+    s.field("extra")[:] = rng.random((n, 2))
+    return s, {name: s.by_id(name) for name in ("x", "radius", "extra")}
+
+
 @pytest.mark.parametrize("keep_order", [True, False])
 def test_remove_takes_every_field_along_in_either_order(keep_order):
-    rng = np.random.default_rng(3)
-    s = ParticleState()
-    s.add(rng.random((40, 3)), radius=rng.random(40) + 0.5, density=2.0)
-    s.add_field("extra", (2,))
-    s.field("extra")[:] = rng.random((40, 2))
-    before = {name: s.by_id(name) for name in ("x", "radius", "extra")}
+    s, before = _state_with_an_extra_field(40, 3)
     gone = np.array([0, 3, 4, 17, 38, 39])
     gone_ids = s.id[gone].copy()
     version = s.layout_version
@@ -96,12 +102,7 @@ def test_shrink_wrapped_axis_lets_particles_fly():
 
 
 def test_swap_trades_two_sets_of_rows_with_every_field():
-    rng = np.random.default_rng(5)
-    s = ParticleState()
-    s.add(rng.random((12, 3)), radius=rng.random(12) + 0.5, density=2.0)
-    s.add_field("extra", (2,))
-    s.field("extra")[:] = rng.random((12, 2))
-    before = {name: s.by_id(name) for name in ("x", "radius", "extra")}
+    s, before = _state_with_an_extra_field(12, 5)
     version = s.layout_version
     s.swap(np.array([0, 1, 5]), np.array([11, 7, 6]))
     assert s.layout_version > version
