@@ -718,7 +718,7 @@ class Simulation:
         s = self.state
         if self.domain is not None and self.pair is not None:
             self.pair.compute(self, update, self.domain.view)
-            self.domain.reverse(wait=False)
+            self.domain.reverse()
         elif self.pair is not None and s.n:
             self.pair.compute(self, update)
         else:

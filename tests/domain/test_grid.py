@@ -51,9 +51,9 @@ def test_the_rows_other_ranks_need_become_the_last_rows():
     s.add(rng.random((30, 3)), radius=0.01, density=1.0)
     targets = [np.array([2, 5, 29]), np.zeros(0, dtype=np.int64), np.array([5, 17, 28])]
     sent_ids = [s.id[t].copy() for t in targets]
-    fake = SimpleNamespace(border=None)
+    fake = SimpleNamespace(border_start=None)
     moved = Domain._border_rows_last(fake, s, targets)
-    assert fake.border == (25, 30)
+    assert fake.border_start == 25
     assert set(np.concatenate(moved)) == set(range(25, 30))
     for ids, rows in zip(sent_ids, moved):
         assert np.array_equal(s.id[rows], ids)
@@ -61,7 +61,7 @@ def test_the_rows_other_ranks_need_become_the_last_rows():
     assert list(s.id[[2, 5, 17]]) == [26, 27, 28] and list(s.id[28:]) == [29, 30]
     version = s.layout_version
     again = Domain._border_rows_last(fake, s, moved)
-    assert s.layout_version == version and fake.border == (25, 30)
+    assert s.layout_version == version and fake.border_start == 25
     assert all(np.array_equal(a, b) for a, b in zip(again, moved))
     Domain._border_rows_last(fake, s, [np.zeros(0, dtype=np.int64)] * 3)
-    assert fake.border == (0, 0)
+    assert fake.border_start == 30     # none

@@ -11,17 +11,17 @@ from jkrdem.integrate.fixes import NVESphere
 
 
 class PendingForces:
-    """A stand-in for ``Domain``: the forces on rows border[0]..border[1]-1 arrive when
+    """A stand-in for ``Domain``: the forces on the rows from ``border_start`` on arrive when
     ``finish_reverse`` is called (and only then)."""
 
-    def __init__(self, f, torque, border, df, dt):
-        self.f, self.torque, self.border, self.df, self.dt = f, torque, border, df, dt
+    def __init__(self, f, torque, border_start, df, dt):
+        self.f, self.torque, self.border_start, self.df, self.dt = (f, torque, border_start,
+                                                                     df, dt)
         self.reverse_pending = True
 
     def finish_reverse(self):
-        b0, b1 = self.border
-        self.f[b0:b1] += self.df
-        self.torque[b0:b1] += 0.5 * self.df
+        self.f[self.border_start:] += self.df
+        self.torque[self.border_start:] += 0.5 * self.df
         self.reverse_pending = False
 
 
@@ -42,14 +42,14 @@ def _state(rng, n):
             np.ones(n, dtype=np.int32), x_ref]
 
 
-@pytest.mark.parametrize("border", [(30, 50), (0, 12), (10, 25), (0, 50), (0, 0), (50, 50)])
+@pytest.mark.parametrize("border", [30, 1, 49, 0, 50])     # 0: every row, 50: none
 @pytest.mark.parametrize("kick", [False, True])
 @pytest.mark.parametrize("high", [np.inf, 0.9])      # 0.9: some particle leaves a fixed box
 def test_the_split_drift_is_the_drift_after_waiting(border, kick, high):
     rng = np.random.default_rng(7)
     n = 50
     state = _state(rng, n)
-    df = rng.normal(size=(border[1] - border[0], 3))
+    df = rng.normal(size=(n - border, 3))
     first = [a.copy() for a in state]
     waited = PendingForces(first[3], first[4], border, df, 1e-3)
     waited.finish_reverse()

@@ -67,10 +67,10 @@ class Domain:
         self.migrated = 0
         self.builds = 0
         self.forward_values = 0       # doubles received by forward communication in this run
-        self._reverse_pending = None  # ghost forces posted by reverse(wait=False), not added
-        # the owned rows other ranks hold as ghosts lie in rows border[0] .. border[1] - 1
-        # (the sort puts the slab along a cut at one end): only they get ghost forces
-        self.border = (0, 0)
+        self._reverse_pending = None  # ghost forces posted by reverse(), not yet added
+        # the owned rows other ranks hold as ghosts, the only ones that get ghost forces, are
+        # rows border_start .. n - 1 (_border_rows_last puts them there)
+        self.border_start = 0
         self.waited = 0.0             # seconds in MPI calls that wait for other ranks
         # the state holds this rank's particles only (in a run, outside the global views):
         # group functions and compute reduce then reduce over the ranks (domain/reduce.py)
@@ -392,15 +392,14 @@ class Domain:
 
     def _border_rows_last(self, s, targets: list[np.ndarray]) -> list[np.ndarray]:
         """The rows other ranks need as ghosts (``targets``, per rank) become the last owned
-        rows, :attr:`border`: the drift of the others need not wait for the ghost forces
+        rows, from :attr:`border_start` on: the drift of the others need not wait for the ghost forces
         (:meth:`reverse`). Each border row before them trades places with a non-border row
         among them, so a few rows move and the cell order of the rest stays."""
         n = s.n
         border = np.zeros(n, dtype=bool)
         for rows in targets:
             border[rows] = True
-        first = n - int(np.count_nonzero(border))
-        self.border = (first, n) if first < n else (0, 0)
+        first = self.border_start = n - int(np.count_nonzero(border))
         early = np.flatnonzero(border[:first])
         if early.size == 0:
             return targets
@@ -430,16 +429,16 @@ class Domain:
                 kernels.unpack_motion(view.x, view.v, view.omega, base + offset, buf)
                 self.forward_values += buf.size
 
-    def reverse(self, wait: bool = True) -> None:
+    def reverse(self) -> None:
         """The contact forces and torques on ghosts to their owners, added to theirs (each
         pair is computed on one rank: ``neighbor/owned.py``), after every force computation.
         The sends mirror :meth:`forward`'s; each rank adds what it receives in rank order.
 
-        ``wait=False`` only posts the messages: the step goes on with work that needs no
-        ghost force (fixes that only add forces, the drift of the rows no other rank holds
-        as ghosts: :attr:`border`) and :meth:`finish_reverse` adds them when they are due. A
-        rank then waits for the slowest rank's contact forces only where it needs them,
-        instead of at the end of its own."""
+        It only posts the messages: the step goes on with work that needs no ghost force
+        (fixes that only add forces, the drift of the rows no other rank holds as ghosts:
+        :attr:`border_start`) and :meth:`finish_reverse` adds them when they are due. A rank
+        then waits for the slowest rank's contact forces only where it needs them, instead of
+        at the end of its own."""
         view = self.view
         requests, incoming = [], []
         for r, rows in self._send:
@@ -452,8 +451,6 @@ class Domain:
             outgoing.append(buf)
             requests.append(self.comm.Isend(buf, dest=r, tag=_TAG_REVERSE))
         self._reverse_pending = (requests, incoming, outgoing)
-        if wait:
-            self.finish_reverse()
 
     @property
     def reverse_pending(self) -> bool:

@@ -146,24 +146,16 @@ class NVESphere(Fix):
             kernel(*args)
 
     def _drift_around_border(self, sim, args: tuple, domain) -> tuple[bool, int]:
-        """Over MPI, with the other ranks' forces on this rank's border rows still on their
-        way (``Domain.reverse``): the rows outside ``domain.border`` drift first, then the
-        forces are added and the border rows drift. The same operations on every row as one
-        pass (the reductions are max and min, exact in any order), so the numbers are those
-        of waiting first."""
-        n = sim.state.n
-        b0, b1 = domain.border
-        head = args[:-3]
-        moved, bad = False, 0
-        pieces = 0
-        for lo, hi in ((0, b0), (b1, n), (-1, -1), (b0, b1)):
-            if lo < 0:
-                domain.finish_reverse()
-            elif hi > lo or (pieces == 0 and lo == b0):     # no rows: the stats still reset
-                moved, piece_bad = kernels.initial_integrate_check(*head, lo, hi, pieces > 0)
-                bad |= piece_bad
-                pieces += 1
-        return moved, bad
+        """Over MPI, with the other ranks' forces on this rank's border rows (the last ones,
+        from ``domain.border_start``) still on their way (``Domain.reverse``): the other rows
+        drift first, then the forces are added and the border rows drift. The same operations
+        on every row as one pass (the reductions are max and min, exact in any order), so the
+        numbers are those of waiting first."""
+        first, head = domain.border_start, args[:-3]
+        _, bad = kernels.initial_integrate_check(*head, 0, first, False)
+        domain.finish_reverse()
+        moved, border_bad = kernels.initial_integrate_check(*head, first, sim.state.n, True)
+        return moved, bad | border_bad
 
     def final_integrate(self, sim) -> None:
         kernel, args = self._kick_call(sim)
